@@ -1,0 +1,3 @@
+from unsprung.cli import main
+
+raise SystemExit(main())

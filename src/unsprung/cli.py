@@ -1,0 +1,59 @@
+"""The ``unsprung`` command line: one sub-command per module in :mod:`unsprung.commands`.
+
+Bad input prints one line ``unsprung: error: …`` and exits with status 2; a simulation that
+fails prints a short report and exits with status 1; an interrupt exits with status 130.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from unsprung import __version__
+from unsprung.errors import InputError, SimulationError
+
+#: Sub-command modules, in the order ``unsprung --help`` lists them.
+COMMANDS = ("metrics",)
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are :class:`InputError` (one line, exit 2)."""
+
+    def error(self, message: str):  # noqa: D102 - argparse API
+        raise InputError(f"{self.prog}: {message}")
+
+
+def build_parser() -> Parser:
+    """The full parser with every sub-command registered."""
+    parser = Parser(
+        prog="unsprung",
+        description="Ride simulator for in-wheel-motor cars: SH, UNS and mixed suspension control.",
+    )
+    parser.add_argument("--version", action="version", version=f"unsprung {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        importlib.import_module(f"unsprung.commands.{name}").register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; returns the exit status."""
+    try:
+        args = build_parser().parse_args(argv)
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"unsprung: error: {exc}", file=sys.stderr)
+        return 2
+    except SimulationError as exc:
+        print(f"unsprung: simulation failed: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("unsprung: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""CLI sub-commands; each module has ``register(subparsers)`` that adds its parser."""

@@ -1,0 +1,56 @@
+"""``unsprung metrics FILE.csv``: score a vertical-acceleration record (thesis §2.8)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from unsprung.kpi import COMFORT_UNITS, ride_comfort
+from unsprung.records import read_record
+from unsprung.tables import format_table
+from unsprung.weighting import FAMILIES
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "metrics",
+        help="score a vertical-acceleration record (VDV, MSDV, peak)",
+        description="Score a CSV record of vertical acceleration (m/s², gravity removed) with the "
+        "thesis's ride metrics: a_peak, VDV of the comfort- and motion-sickness-weighted signal, "
+        "ISO MSDV and the weighted RMS.",
+    )
+    p.add_argument("file", metavar="FILE.csv", help="CSV with a header row and a time column (s)")
+    p.add_argument("--time-column", default="t", help="name of the time column (default: t)")
+    p.add_argument(
+        "--column", default=None, help="acceleration column (default: first non-time column)"
+    )
+    p.add_argument(
+        "--weighting",
+        choices=sorted(FAMILIES),
+        default="zuo-nayfeh",
+        help="zuo-nayfeh: Wv and Wms (thesis); iso: exact Wk and Wf (default: zuo-nayfeh)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    record = read_record(args.file, time_column=args.time_column, column=args.column)
+    result = ride_comfort(record.values, record.fs_hz, weighting=args.weighting)
+    result.update(duration_s=record.duration_s, fs_hz=record.fs_hz, weighting=args.weighting)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    units = {**COMFORT_UNITS, "duration_s": "s", "fs_hz": "Hz", "weighting": ""}
+    comfort, sick = FAMILIES[args.weighting]
+    notes = {
+        "a_peak": "max |a|, unweighted",
+        "vdv_v": f"(∫ a_w^4 dt)^1/4, {comfort.name}",
+        "vdv_ms": f"(∫ a_w^4 dt)^1/4, {sick.name}",
+        "msdv": f"(∫ a_w^2 dt)^1/2, {sick.name} (ISO)",
+        "aw_v": f"RMS, {comfort.name}",
+    }
+    rows = [(k, v, units[k], notes.get(k, "")) for k, v in result.items()]
+    print(f"{record.path}  column {record.column!r}")
+    print(format_table(["metric", "value", "unit", "definition"], rows))
+    return 0

@@ -1,0 +1,39 @@
+"""Error types shared by the whole package.
+
+``InputError`` is bad input from a user (a file, a field, an argument): the CLI prints its
+message on one line and exits with status 2. ``SimulationError`` is physics that went
+wrong (NaN, a MuJoCo warning, a wheel off the ground too long): the CLI exits with status 1
+and a short report.
+"""
+
+from __future__ import annotations
+
+
+class InputError(ValueError):
+    """Bad input; the message names the file or argument, the field and the value."""
+
+
+class SimulationError(RuntimeError):
+    """A simulation that diverged or left its valid range.
+
+    Parameters
+    ----------
+    reason : str
+        What went wrong, in words.
+    time_s : float, optional
+        Simulated time at which it was detected, s.
+    sim : int, optional
+        Index of the simulation in a batch.
+    """
+
+    def __init__(self, reason: str, time_s: float | None = None, sim: int | None = None):
+        self.reason = reason
+        self.time_s = time_s
+        self.sim = sim
+        where = []
+        if sim is not None:
+            where.append(f"simulation {sim}")
+        if time_s is not None:
+            where.append(f"t = {time_s:.3f} s")
+        prefix = f"{', '.join(where)}: " if where else ""
+        super().__init__(prefix + reason)

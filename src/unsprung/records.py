@@ -1,0 +1,170 @@
+"""Reading measured or simulated acceleration records from CSV, with strict validation.
+
+A record is a CSV file with a header row, a time column (s) and one or more acceleration
+columns (m/s²). Every problem is reported as an :class:`~unsprung.errors.InputError`
+naming the file, the column and, where it applies, the line (1-based, header = line 1).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from unsprung.errors import InputError
+from unsprung.weighting import MIN_SAMPLE_RATE_HZ
+
+#: Relative deviation of a time step from the median step still counted as uniform. CSV
+#: writers round time stamps; 1 % of a step is far above rounding to 6 significant digits
+#: and far below a dropped sample (100 %).
+UNIFORM_STEP_TOLERANCE = 0.01
+
+
+@dataclass(frozen=True)
+class Record:
+    """One uniformly sampled signal read from a file."""
+
+    path: Path
+    column: str
+    t: np.ndarray
+    values: np.ndarray
+    fs_hz: float
+
+    @property
+    def duration_s(self) -> float:
+        """Record length ``n / fs``, s (each sample stands for one step)."""
+        return self.values.size / self.fs_hz
+
+
+def _read_text(path: Path) -> str:
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: is a directory, not a CSV file") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise InputError(f"{path}: line {line}: not UTF-8 text (byte {exc.start})") from None
+    if "\x00" in text:
+        line = text[: text.index("\x00")].count("\n") + 1
+        raise InputError(f"{path}: line {line}: NUL byte in a text file")
+    return text
+
+
+def _parse_rows(path: Path, text: str) -> tuple[list[str], list[tuple[int, list[str]]]]:
+    if not text.strip():
+        raise InputError(f"{path}: empty file (expected a header row and data rows)")
+    reader = csv.reader(io.StringIO(text))
+    header: list[str] | None = None
+    rows: list[tuple[int, list[str]]] = []
+    try:
+        for row in reader:
+            if not row or all(not c.strip() for c in row):
+                continue
+            if header is None:
+                header = [c.strip() for c in row]
+                continue
+            rows.append((reader.line_num, row))
+    except csv.Error as exc:
+        raise InputError(f"{path}: line {reader.line_num}: malformed CSV: {exc}") from None
+    assert header is not None
+    if len(set(header)) != len(header):
+        dup = next(h for h in header if header.count(h) > 1)
+        raise InputError(f"{path}: header: column {dup!r} appears twice")
+    if not rows:
+        raise InputError(f"{path}: no data rows after the header")
+    return header, rows
+
+
+def _column(path: Path, name: str, index: int, rows: list[tuple[int, list[str]]]) -> np.ndarray:
+    out = np.empty(len(rows))
+    for k, (line, row) in enumerate(rows):
+        if index >= len(row):
+            raise InputError(f"{path}: line {line}: column {name!r}: missing value")
+        cell = row[index].strip()
+        try:
+            value = float(cell)
+        except ValueError:
+            raise InputError(
+                f"{path}: line {line}: column {name!r}: not a number: {cell!r}"
+            ) from None
+        if not math.isfinite(value):
+            raise InputError(f"{path}: line {line}: column {name!r}: value is {cell}")
+        out[k] = value
+    return out
+
+
+def _sample_rate(path: Path, time_column: str, t: np.ndarray, lines: list[int]) -> float:
+    if t.size < 2:
+        raise InputError(f"{path}: column {time_column!r}: need at least 2 samples, got {t.size}")
+    dt = np.diff(t)
+    bad = np.flatnonzero(dt <= 0)
+    if bad.size:
+        k = bad[0] + 1
+        raise InputError(
+            f"{path}: line {lines[k]}: column {time_column!r}: time {t[k]:g} s does not increase"
+            f" (previous {t[k - 1]:g} s)"
+        )
+    step = float(np.median(dt))
+    off = np.flatnonzero(np.abs(dt - step) > UNIFORM_STEP_TOLERANCE * step)
+    if off.size:
+        k = off[0] + 1
+        raise InputError(
+            f"{path}: line {lines[k]}: column {time_column!r}: non-uniform sampling, step"
+            f" {dt[k - 1]:g} s against the median {step:g} s"
+        )
+    fs = 1.0 / step
+    if fs < MIN_SAMPLE_RATE_HZ:
+        raise InputError(
+            f"{path}: column {time_column!r}: sample rate {fs:g} Hz is below the"
+            f" {MIN_SAMPLE_RATE_HZ:g} Hz that ISO weighting needs"
+        )
+    return fs
+
+
+def read_record(path: str | Path, time_column: str = "t", column: str | None = None) -> Record:
+    """Read one acceleration column and its time base from a CSV file.
+
+    Parameters
+    ----------
+    path : str or Path
+        CSV file with a header row.
+    time_column : str
+        Name of the time column, s.
+    column : str, optional
+        Name of the signal column; default the first column that is not ``time_column``.
+
+    Raises
+    ------
+    InputError
+        Empty file, missing column, a value that is not a finite number, a time column that
+        does not increase or is not uniform, or a sample rate under 100 Hz.
+    """
+    path = Path(path)
+    header, rows = _parse_rows(path, _read_text(path))
+    if time_column not in header:
+        raise InputError(
+            f"{path}: header: no time column {time_column!r} (columns: {', '.join(header)})"
+        )
+    others = [h for h in header if h != time_column]
+    if column is None:
+        if not others:
+            raise InputError(f"{path}: header: no signal column besides {time_column!r}")
+        column = others[0]
+    elif column not in header or column == time_column:
+        raise InputError(
+            f"{path}: header: no signal column {column!r} (columns: {', '.join(others)})"
+        )
+    t = _column(path, time_column, header.index(time_column), rows)
+    values = _column(path, column, header.index(column), rows)
+    fs = _sample_rate(path, time_column, t, [line for line, _ in rows])
+    return Record(path, column, t, values, fs)

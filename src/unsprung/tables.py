@@ -1,0 +1,41 @@
+"""Plain-text and markdown tables for terminal and report output."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+
+def _cell(value: object, fmt: str) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return format(value, fmt)
+    return str(value)
+
+
+def format_table(headers: Sequence[str], rows: Sequence[Sequence[object]], fmt: str = ".4g") -> str:
+    """A fixed-width text table; floats formatted with ``fmt``, ``None`` shown as a dash."""
+    cells = [[_cell(v, fmt) for v in row] for row in rows]
+    widths = [
+        max(len(h), *(len(r[i]) for r in cells)) if cells else len(h) for i, h in enumerate(headers)
+    ]
+    line = "  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))
+    out = [line, "  ".join("-" * w for w in widths)]
+    for r in cells:
+        out.append(
+            "  ".join(
+                c.rjust(w) if i else c.ljust(w)
+                for i, (c, w) in enumerate(zip(r, widths, strict=True))
+            )
+        )
+    return "\n".join(out)
+
+
+def markdown_table(
+    headers: Sequence[str], rows: Sequence[Sequence[object]], fmt: str = ".4g"
+) -> str:
+    """A GitHub-flavoured markdown table."""
+    out = ["| " + " | ".join(headers) + " |", "|" + "|".join(" --- " for _ in headers) + "|"]
+    for row in rows:
+        out.append("| " + " | ".join(_cell(v, fmt) for v in row) + " |")
+    return "\n".join(out)

@@ -1,0 +1,158 @@
+"""``unsprung metrics``: the scoring command and its input validation."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from unsprung.cli import main
+from unsprung.resources import example_record
+from unsprung.weighting import WV
+
+
+def _write_csv(path, t, a, header="t,a_z"):
+    with open(path, "w") as fh:
+        fh.write(header + "\n")
+        for ti, ai in zip(t, a, strict=True):
+            fh.write(f"{ti:.6f},{ai:.9f}\n")
+    return path
+
+
+def _run_json(capsys, *argv):
+    assert main(["metrics", *argv, "--json"]) == 0
+    out = capsys.readouterr().out
+    return json.loads(out)
+
+
+def test_sine_against_continuous_wv_reference(tmp_path, capsys):
+    """Done-when check of the foundation issue: 5 Hz, 1 m/s², 1 kHz, 10 s."""
+    fs, f, duration = 1000.0, 5.0, 10.0
+    t = np.arange(int(duration * fs)) / fs
+    a = np.sin(2 * np.pi * f * t)
+    result = _run_json(capsys, str(_write_csv(tmp_path / "sine.csv", t, a)))
+    # Reference: scipy's continuous-time lsim of Wv (eq. 2.13) on a 20x finer grid, the
+    # same record including its start-up transient, VDV by the rectangle rule.
+    t_fine = np.arange(int(duration * fs * 20)) / (fs * 20)
+    _, y, _ = signal.lsim((WV.num, WV.den), np.sin(2 * np.pi * f * t_fine), t_fine)
+    vdv_ref = (np.sum(y**4) / (fs * 20)) ** 0.25
+    assert result["vdv_v"] == pytest.approx(vdv_ref, rel=0.01)
+    assert result["aw_v"] == pytest.approx(np.sqrt(np.mean(y**2)), rel=0.01)
+    assert set(result) == {
+        "a_peak", "vdv_v", "vdv_ms", "msdv", "aw_v", "duration_s", "fs_hz", "weighting"
+    }  # fmt: skip
+    assert result["fs_hz"] == pytest.approx(1000.0)
+    assert result["duration_s"] == pytest.approx(10.0)
+    assert result["a_peak"] == pytest.approx(1.0, abs=1e-6)
+    assert result["weighting"] == "zuo-nayfeh"
+
+
+def test_iso_weighting_option(tmp_path, capsys):
+    fs = 1000.0
+    t = np.arange(20000) / fs
+    a = np.sin(2 * np.pi * 6.3 * t)
+    path = str(_write_csv(tmp_path / "s.csv", t, a))
+    zn = _run_json(capsys, path)
+    iso = _run_json(capsys, path, "--weighting", "iso")
+    assert iso["weighting"] == "iso"
+    # Wv is within 0.5 dB (6 %) of Wk at 6.3 Hz, so the two comfort doses agree that well
+    assert iso["vdv_v"] == pytest.approx(zn["vdv_v"], rel=0.06)
+
+
+def test_column_selection_and_table(tmp_path, capsys):
+    fs = 200.0
+    t = np.arange(400) / fs
+    path = tmp_path / "two.csv"
+    with open(path, "w") as fh:
+        fh.write("time,x,z\n")
+        for ti in t:
+            fh.write(f"{ti:.5f},0.0,{np.sin(2 * np.pi * 2 * ti):.6f}\n")
+    r = _run_json(capsys, str(path), "--time-column", "time", "--column", "z")
+    assert r["a_peak"] == pytest.approx(1.0, abs=1e-3)
+    r0 = _run_json(capsys, str(path), "--time-column", "time")
+    assert r0["a_peak"] == 0.0  # default column: the first non-time column, x
+    assert main(["metrics", str(path), "--time-column", "time", "--column", "z"]) == 0
+    assert "vdv_v" in capsys.readouterr().out
+
+
+def test_example_record_scores(capsys):
+    r = _run_json(capsys, str(example_record()))
+    assert 0.1 < r["vdv_v"] < 100.0
+
+
+def _error(capsys, *argv):
+    status = main(["metrics", *argv])
+    err = capsys.readouterr().err.strip()
+    assert status == 2
+    assert len(err.splitlines()) == 1, err
+    return err
+
+
+def test_bad_inputs_give_one_line_errors(tmp_path, capsys):
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    assert "empty" in _error(capsys, str(empty))
+
+    fs = 1000.0
+    t = np.arange(50) / fs
+    good = _write_csv(tmp_path / "good.csv", t, np.zeros_like(t))
+    err = _error(capsys, str(good), "--column", "acc")
+    assert "good.csv" in err and "'acc'" in err
+    err = _error(capsys, str(good), "--time-column", "time")
+    assert "'time'" in err
+
+    lines = good.read_text().splitlines()
+    lines[11] = lines[11].split(",")[0] + ",nan"
+    nan = tmp_path / "nan.csv"
+    nan.write_text("\n".join(lines) + "\n")
+    err = _error(capsys, str(nan))
+    assert "nan.csv" in err and "line 12" in err and "'a_z'" in err
+
+    lines = good.read_text().splitlines()
+    lines[20], lines[21] = lines[21], lines[20]
+    back = tmp_path / "back.csv"
+    back.write_text("\n".join(lines) + "\n")
+    err = _error(capsys, str(back))
+    assert "line 22" in err and "'t'" in err and "increase" in err
+
+    gap = _write_csv(tmp_path / "gap.csv", np.delete(t, 30), np.zeros(49))
+    err = _error(capsys, str(gap))
+    assert "non-uniform" in err and "line 32" in err  # t[30] dropped: data row 30 is line 32
+
+    slow_t = np.arange(50) / 50.0
+    slow = _write_csv(tmp_path / "slow.csv", slow_t, np.zeros(50))
+    err = _error(capsys, str(slow))
+    assert "slow.csv" in err and "50 Hz" in err
+
+    text = tmp_path / "text.csv"
+    text.write_text("t,a\n0.0,1\n0.001,abc\n")
+    assert "line 3" in _error(capsys, str(text))
+
+    assert "no such file" in _error(capsys, str(tmp_path / "missing.csv"))
+
+    binary = tmp_path / "bin.csv"
+    binary.write_bytes(b"t,a\n0,\xff\xfe\n")
+    assert "UTF-8" in _error(capsys, str(binary))
+
+
+def test_cli_bad_input_has_no_traceback(tmp_path):
+    empty = tmp_path / "e.csv"
+    empty.write_text("t,a\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "unsprung", "metrics", str(empty)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.count("\n") == 1
+    bad_arg = subprocess.run(
+        [sys.executable, "-m", "unsprung", "metrics", str(empty), "--weighting", "x"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert bad_arg.returncode == 2 and bad_arg.stderr.count("\n") == 1

@@ -1,0 +1,127 @@
+"""Ride metrics against closed forms and their algebraic properties."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from unsprung.kpi import (
+    a_peak,
+    aw,
+    control_effort,
+    crest_factor,
+    msdv,
+    performance_index,
+    ride_comfort,
+    sigma_fz,
+    vdv,
+)
+from unsprung.weighting import WMS, WV, apply_weighting
+
+
+def _settled_weighted_sine(weighting, amp, f_hz, fs_hz, periods):
+    """Weighted sine and the slice of whole periods after the start-up transient.
+
+    The filter starts at rest, so the first seconds carry its transient. The sine is run for
+    the filter's settling time (pole envelope down to 1e-6) first and only the last
+    ``periods`` whole periods are scored.
+    """
+    n_tail = int(round(periods * fs_hz / f_hz))
+    n_settle = int(np.ceil(weighting.settling_time(1e-6) * fs_hz))
+    t = np.arange(n_settle + n_tail) / fs_hz
+    y = apply_weighting(amp * np.sin(2 * np.pi * f_hz * t), fs_hz, weighting)
+    return y[-n_tail:], n_tail / fs_hz
+
+
+@pytest.mark.parametrize("f_hz", [1.0, 5.0, 8.0, 16.0])
+def test_vdv_of_weighted_sine(f_hz):
+    amp, fs = 1.3, 1000.0
+    y, T = _settled_weighted_sine(WV, amp, f_hz, fs, periods=40)
+    expected = amp * WV.magnitude(f_hz) * (3 * T / 8) ** 0.25  # ∫ sin⁴ over whole periods = 3T/8
+    # the tail still carries the 1e-6 transient residue; the sum over whole periods of a
+    # sampled sin⁴ is exact for > 4 samples per period, so 1e-4 is generous
+    assert vdv(y, fs) == pytest.approx(expected, rel=1e-4)
+
+
+@pytest.mark.parametrize("f_hz", [0.1, 0.2, 0.5])
+def test_msdv_of_weighted_sine(f_hz):
+    amp, fs = 0.7, 100.0
+    y, T = _settled_weighted_sine(WMS, amp, f_hz, fs, periods=10)
+    expected = amp * WMS.magnitude(f_hz) * (T / 2) ** 0.5
+    assert msdv(y, fs) == pytest.approx(expected, rel=1e-4)
+
+
+def test_aw_crest_and_peak_of_sine():
+    fs, f = 1000.0, 5.0  # 200 samples a period: the crest falls on a sample
+    t = np.arange(4000) / fs  # 20 whole periods
+    x = 2.0 * np.sin(2 * np.pi * f * t)
+    assert aw(x) == pytest.approx(2.0 / np.sqrt(2), rel=1e-12)
+    assert crest_factor(x) == pytest.approx(np.sqrt(2), rel=1e-6)
+    assert a_peak(-x) == pytest.approx(2.0, rel=1e-6)
+
+
+def test_sigma_fz_hand_computed():
+    # wheel 0: load alternates 4000 / 6000 around 5000 → |ΔF/F0| = 0.2 at every sample
+    # wheel 1: constant at 5000 except one of four samples at 5500 → sqrt(0.1²/4) = 0.05
+    f_z = np.array([[4000.0, 5000.0], [6000.0, 5000.0], [4000.0, 5500.0], [6000.0, 5000.0]])
+    result = sigma_fz(f_z, [5000.0, 5000.0])
+    np.testing.assert_allclose(result.per_wheel, [0.2, 0.05])
+    assert result.mean == pytest.approx(0.125)
+
+
+def test_sigma_fz_rejects_nonpositive_static_load():
+    with pytest.raises(ValueError, match="f_z0"):
+        sigma_fz(np.ones((3, 2)), [1.0, 0.0])
+
+
+def test_control_effort_hand_computed():
+    f_c = np.array([[10.0, -3.0, 0.0, 1.0], [-25.0, 2.0, 0.0, 1.0], [5.0, 4.0, 0.0, -1.0]])
+    result = control_effort(f_c)
+    np.testing.assert_allclose(result.per_wheel, [25.0, 4.0, 0.0, 1.0])
+    assert result.mean == pytest.approx(7.5)
+
+
+def test_performance_index_closed_form():
+    # |H|² = f on a grid, |H_nom|² = 1: J over [1, 3] is ∫f df / ∫1 df = 4 / 2 = 2, exactly
+    # for the trapezoid rule on a linear integrand (band edges fall between grid points)
+    f = np.linspace(0.5, 10.0, 77)
+    assert performance_index(f, np.sqrt(f), np.ones_like(f), (1.0, 3.0)) == pytest.approx(2.0)
+    assert performance_index(f, np.ones_like(f), np.ones_like(f), (1.0, 3.0)) == pytest.approx(1.0)
+
+
+def test_performance_index_rejects_band_outside_grid():
+    f = np.linspace(1.0, 10.0, 10)
+    with pytest.raises(ValueError, match="cover"):
+        performance_index(f, f, f, (0.5, 5.0))
+
+
+finite = st.floats(min_value=-50.0, max_value=50.0, allow_nan=False, allow_infinity=False)
+signals = arrays(np.float64, st.integers(1, 400), elements=finite)
+scales = st.floats(min_value=1e-3, max_value=1e3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(signals, scales)
+def test_doses_homogeneous_of_degree_one(a, k):
+    fs = 200.0
+    np.testing.assert_allclose(vdv(k * a, fs), k * vdv(a, fs), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(msdv(k * a, fs), k * msdv(a, fs), rtol=1e-9, atol=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(signals, signals)
+def test_vdv_fourth_power_additive_over_concatenation(a, b):
+    fs = 100.0
+    lhs = vdv(np.concatenate([a, b]), fs) ** 4
+    np.testing.assert_allclose(lhs, vdv(a, fs) ** 4 + vdv(b, fs) ** 4, rtol=1e-9, atol=1e-12)
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.floats(min_value=0.01, max_value=100.0))
+def test_weighted_doses_homogeneous(k):
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal(2000)
+    base, scaled = ride_comfort(a, 500.0), ride_comfort(k * a, 500.0)
+    for key in ("vdv_v", "vdv_ms", "msdv", "a_peak", "aw_v"):
+        assert scaled[key] == pytest.approx(k * base[key], rel=1e-9)
