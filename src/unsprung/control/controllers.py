@@ -1,0 +1,258 @@
+"""Controller objects: a law, its parameters per corner, and the state it keeps.
+
+A controller is built for a list of corners (one :class:`~unsprung.quarter_car.QuarterCar`
+per corner: the corner's equivalent quarter car gives ``c_s``, ``c_a`` and the SH/UNS
+crossovers), reset for ``n_sim`` simulations and a control period, then called once per
+control step with a :class:`~unsprung.control.state.CornerState`; it returns ``F_c`` of
+shape ``(n_sim, n_corner)`` and leaves ``mode`` (an integer per corner, named by
+``mode_names``) and ``f_est`` (estimated vibration frequency, Hz, NaN where it has none).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from unsprung.control import laws
+from unsprung.control.estimators import STFTEstimator
+from unsprung.control.lqr import design_lqr
+from unsprung.control.state import CornerState
+from unsprung.quarter_car import QuarterCar, crossovers_hz
+
+
+class Controller:
+    """Base class; subclasses set ``mode_names`` and implement :meth:`force`."""
+
+    name = "base"
+    mode_names: tuple[str, ...] = ("on",)
+
+    def __init__(self, corners: Sequence[QuarterCar], **params):
+        if not corners:
+            raise ValueError("a controller needs at least one corner")
+        self.corners = list(corners)
+        self.params = params
+        self.c_s = np.array([c.c_s for c in corners])
+        self.c_a = np.array([c.c_a for c in corners])
+        self.n_corner = len(corners)
+        self.reset(1, 1e-3)
+
+    def reset(self, n_sim: int, dt_control: float) -> None:
+        """Prepare for ``n_sim`` simulations stepped every ``dt_control`` seconds."""
+        self.n_sim = n_sim
+        self.dt_control = dt_control
+        self.mode = np.zeros((n_sim, self.n_corner), dtype=np.int8)
+        self.f_est = np.full((n_sim, self.n_corner), np.nan)
+
+    def __call__(self, s: CornerState) -> np.ndarray:
+        return self.force(s)
+
+    def force(self, s: CornerState) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+class Passive(Controller):
+    name = "passive"
+    mode_names = ("passive",)
+
+    def force(self, s):
+        return np.zeros_like(s.zs_dot)
+
+
+class ActiveSkyhook(Controller):
+    name = "sh"
+    mode_names = ("SH",)
+
+    def force(self, s):
+        return laws.skyhook(s.zs_dot, self.c_a)
+
+
+class ActiveGroundhook(Controller):
+    name = "gh"
+    mode_names = ("GH",)
+
+    def force(self, s):
+        return laws.groundhook(s.zu_dot, self.c_a)
+
+
+class ActiveHybrid(Controller):
+    name = "hybrid"
+    mode_names = ("hybrid",)
+
+    def force(self, s):
+        return laws.hybrid(s.zs_dot, s.zu_dot, self.c_a, self.params["alpha"])
+
+
+class UnsprungNegativeSkyhook(Controller):
+    name = "uns"
+    mode_names = ("UNS",)
+
+    def force(self, s):
+        return laws.uns(s.zu_dot, self.c_a)
+
+
+class LQR(Controller):
+    """Full-state LQR per corner, each designed on that corner's quarter car."""
+
+    name = "lqr"
+    mode_names = ("LQR",)
+
+    def __init__(self, corners, **params):
+        super().__init__(corners, **params)
+        self.designs = [
+            design_lqr(c, params["q_c"], params["q_rh"], params["r_F"]) for c in corners
+        ]
+        self.gains = np.array([d.k for d in self.designs])  # (n_corner, 4)
+
+    def force(self, s):
+        k = self.gains
+        x = (s.stroke, s.zs_dot, s.tyre_defl, s.zu_dot)
+        return -(k[:, 0] * x[0] + k[:, 1] * x[1] + k[:, 2] * x[2] + k[:, 3] * x[3])
+
+
+class SemiActive(Controller):
+    """A semi-active law; ``mode`` is 1 where the damper is above c_min."""
+
+    mode_names = ("c_min", "c_max")
+
+    def force(self, s):
+        f = self.compute(s)
+        self.mode[...] = f != 0.0
+        return f
+
+    def compute(self, s):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+class SASkyhook2State(SemiActive):
+    name = "sa-sh-2state"
+
+    def compute(self, s):
+        return laws.sa_skyhook_2state(s.zs_dot, s.stroke_dot, self.c_a)
+
+
+class SASkyhookLinear(SemiActive):
+    name = "sa-sh-linear"
+
+    def compute(self, s):
+        return laws.sa_skyhook_linear(
+            s.zs_dot, s.stroke_dot, self.c_s, self.c_a, self.params["alpha"]
+        )
+
+
+class SASkyhookADD(SemiActive):
+    name = "sa-sh-add"
+
+    def compute(self, s):
+        return laws.sa_skyhook_add(s.zs_ddot, s.stroke_dot, self.c_a)
+
+
+class SAGroundhook2State(SemiActive):
+    name = "sa-gh-2state"
+
+    def compute(self, s):
+        return laws.sa_groundhook_2state(s.zu_dot, s.stroke_dot, self.c_a)
+
+
+class SAGroundhookLinear(SemiActive):
+    name = "sa-gh-linear"
+
+    def compute(self, s):
+        p = self.params
+        return laws.sa_groundhook_linear(s.zu_dot, s.stroke_dot, self.c_s, self.c_a, p["alpha"])
+
+
+class SAGroundhookADD(SemiActive):
+    name = "sa-gh-add"
+
+    def compute(self, s):
+        return laws.sa_groundhook_add(s.zu_ddot, s.stroke_dot, self.c_a)
+
+
+class SAHybrid(SemiActive):
+    name = "sa-hybrid"
+
+    def compute(self, s):
+        return laws.sa_hybrid(s.zs_dot, s.zu_dot, s.stroke_dot, self.c_a, self.params["alpha"])
+
+
+class SAMixedSkyhookADD(SemiActive):
+    name = "sa-mixed-sh-add"
+
+    def compute(self, s):
+        omega = 2 * np.pi * self.params["f_alpha_hz"]
+        return laws.sa_mixed_sh_add(s.zs_dot, s.zs_ddot, s.stroke_dot, self.c_a, omega)
+
+
+def corner_crossovers(corners: Sequence[QuarterCar], given: Sequence[float] | None):
+    """``(f1, f2, f3)`` arrays of shape (n_corner,), Hz: given, or from each corner's model."""
+    if given is not None:
+        f = np.asarray(given, dtype=float)
+        if f.shape != (3,) or not (0 < f[0] < f[1] < f[2]):
+            raise ValueError(f"crossovers must be three increasing positive Hz values, got {given}")
+        return tuple(np.full(len(corners), fi) for fi in f)
+    table = np.array([crossovers_hz(c) for c in corners])
+    return table[:, 0], table[:, 1], table[:, 2]
+
+
+class MixedSkyhookUNS(Controller):
+    """Base of the FRS and STFT controllers: SH or UNS per corner by frequency band."""
+
+    mode_names = ("SH", "UNS")
+
+    def __init__(self, corners, **params):
+        super().__init__(corners, **params)
+        self.f1, self.f2, self.f3 = corner_crossovers(corners, params.get("crossovers_hz"))
+
+    def force(self, s):
+        use_sh = self.select_skyhook(s)
+        self.mode[...] = ~use_sh
+        return np.where(use_sh, laws.skyhook(s.zs_dot, self.c_a), laws.uns(s.zu_dot, self.c_a))
+
+    def select_skyhook(self, s):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+class FRSMixed(MixedSkyhookUNS):
+    """Mixed SH/UNS with three frequency-range selectors (eq. 4.16, DESIGN §7.2)."""
+
+    name = "frs"
+
+    def select_skyhook(self, s):
+        return laws.frs_selects_skyhook(s.zs_dot, s.zs_ddot, self.f1, self.f2, self.f3)
+
+
+class STFTMixed(MixedSkyhookUNS):
+    """Mixed SH/UNS switched by an STFT estimate of the sprung-acceleration frequency."""
+
+    name = "stft"
+
+    def __init__(self, corners, **params):
+        self.estimator = STFTEstimator(
+            fs_hz=params["fs_hz"],
+            window_s=params["window_s"],
+            zero_pad=params["zero_pad"],
+            interpolate=params["interpolate"],
+        )
+        super().__init__(corners, **params)
+
+    def reset(self, n_sim, dt_control):
+        super().reset(n_sim, dt_control)
+        decimation = self.estimator.fs_hz * dt_control
+        # the estimator samples every `every` control steps; the control rate must be an
+        # integer multiple of the sensor rate so samples are evenly spaced
+        self.every = int(round(1.0 / decimation))
+        if self.every < 1 or abs(self.every * decimation - 1.0) > 1e-9:
+            raise ValueError(
+                f"STFT: control period {dt_control} s is not a whole fraction of the"
+                f" {self.estimator.fs_hz} Hz sensor period"
+            )
+        self.estimator.reset((n_sim, self.n_corner))
+        self._calls = 0
+        self.f_est[...] = 0.0
+
+    def select_skyhook(self, s):
+        if self._calls % self.every == 0:
+            self.f_est = self.estimator.push(s.zs_ddot)
+        self._calls += 1
+        return laws.band_selects_skyhook(self.f_est, self.f1, self.f2, self.f3)

@@ -1,0 +1,169 @@
+"""The suspension control laws of the thesis as plain functions on corner-state arrays.
+
+Every function returns the control force ``F_c`` (N), shape ``(n_sim, n_corner)``, in the
+sign of DESIGN §2: positive pushes the sprung mass up and the unsprung mass down. The
+passive spring ``k_s`` and damper ``c_s`` are part of the plant, so a law returns only the
+force it adds.
+
+Semi-active laws choose a total damping ``c ∈ [c_min, c_max] = [c_s, c_s + c_a]`` and return
+the controllable part ``F_c = −(c − c_s)·(ż_s − ż_u)``, which always dissipates:
+``F_c·(ż_s − ż_u) ≤ 0``. Conditions follow thesis eqs. 3.7–3.9 and 3.13–3.19 with the stroke
+velocity ``ż_s − ż_u`` (extension positive); where the thesis's signs drift (eq. 3.14's
+groundhook term, eq. 4.7's ``ż_u − ż_s``) the law is written so each branch is the
+dissipative realisation of its ideal damper — see each docstring.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+# --- active laws (thesis §3.4; DESIGN §2) -------------------------------------------------
+
+
+def skyhook(zs_dot: np.ndarray, c_a) -> np.ndarray:
+    """Active Skyhook: ``F_c = −c_a ż_s``."""
+    return -c_a * zs_dot
+
+
+def groundhook(zu_dot: np.ndarray, c_a) -> np.ndarray:
+    """Active Groundhook: ``F_c = +c_a ż_u`` (damps the hub against the ground)."""
+    return c_a * zu_dot
+
+
+def hybrid(zs_dot: np.ndarray, zu_dot: np.ndarray, c_a, alpha) -> np.ndarray:
+    """Active hybrid: ``F_c = −c_a (α ż_s − (1 − α) ż_u)`` (eq. 3.28)."""
+    return -c_a * (alpha * zs_dot - (1.0 - alpha) * zu_dot)
+
+
+def uns(zu_dot: np.ndarray, c_a) -> np.ndarray:
+    """Unsprung Negative Skyhook: ``F_c = −c_a ż_u`` (eqs. 3.33–3.36)."""
+    return -c_a * zu_dot
+
+
+# --- semi-active laws (thesis §3.3) -------------------------------------------------------
+
+
+def semi_active_force(c_ctrl: np.ndarray, stroke_dot: np.ndarray) -> np.ndarray:
+    """Controllable damper force for a controllable damping ``c_ctrl = c − c_s ≥ 0``."""
+    return -c_ctrl * stroke_dot
+
+
+def two_state(on: np.ndarray, stroke_dot: np.ndarray, c_a) -> np.ndarray:
+    """A switching damper: ``c_max`` where ``on``, else ``c_min`` (eqs. 3.7, 3.9, 3.13, 3.15)."""
+    return semi_active_force(np.where(on, c_a, 0.0), stroke_dot)
+
+
+def sa_skyhook_2state(zs_dot, stroke_dot, c_a) -> np.ndarray:
+    """Eq. 3.7: ``c_max`` if ``ż_s (ż_s − ż_u) > 0``."""
+    return two_state(zs_dot * stroke_dot > 0, stroke_dot, c_a)
+
+
+def sa_skyhook_add(zs_ddot, stroke_dot, c_a) -> np.ndarray:
+    """Eq. 3.9 (Acceleration Driven Damper): ``c_max`` if ``z̈_s (ż_s − ż_u) > 0``."""
+    return two_state(zs_ddot * stroke_dot > 0, stroke_dot, c_a)
+
+
+def sa_groundhook_2state(zu_dot, stroke_dot, c_a) -> np.ndarray:
+    """Eq. 3.13: ``c_max`` if ``ż_u (ż_u − ż_s) > 0``."""
+    return two_state(-zu_dot * stroke_dot > 0, stroke_dot, c_a)
+
+
+def sa_groundhook_add(zu_ddot, stroke_dot, c_a) -> np.ndarray:
+    """Eq. 3.15: ``c_max`` if ``z̈_u (ż_u − ż_s) > 0``."""
+    return two_state(-zu_ddot * stroke_dot > 0, stroke_dot, c_a)
+
+
+def clipped(f_desired: np.ndarray, stroke_dot: np.ndarray, c_a) -> np.ndarray:
+    """The dissipative damper force closest to ``f_desired``, damping clipped to [0, c_a].
+
+    ``c_ctrl = clip(−f_desired / (ż_s − ż_u), 0, c_a)``; at zero stroke velocity no force.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c_ctrl = np.where(stroke_dot != 0.0, -f_desired / stroke_dot, 0.0)
+    return semi_active_force(np.clip(c_ctrl, 0.0, c_a), stroke_dot)
+
+
+def sa_skyhook_linear(zs_dot, stroke_dot, c_s, c_a, alpha) -> np.ndarray:
+    """Eq. 3.8: ``c = sat(α c_max + (1 − α) c_max ż_s / (ż_s − ż_u))`` if ``ż_s(ż_s − ż_u) > 0``.
+
+    ``α_sh = 1`` is the 2-state law; ``α_sh = 0`` the clipped ideal skyhook with
+    ``c_sky = c_max``. Outside the condition ``c = c_min``.
+    """
+    c_max = c_s + c_a
+    on = zs_dot * stroke_dot > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(on, zs_dot / stroke_dot, 0.0)
+    c = np.where(on, np.clip(alpha * c_max + (1 - alpha) * c_max * ratio, c_s, c_max), c_s)
+    return semi_active_force(c - c_s, stroke_dot)
+
+
+def sa_groundhook_linear(zu_dot, stroke_dot, c_s, c_a, alpha) -> np.ndarray:
+    """Eq. 3.14 with its groundhook term made dissipative under its own condition.
+
+    ``c = sat(α c_max + (1 − α) c_max (−ż_u) / (ż_s − ż_u))`` if ``ż_u (ż_u − ż_s) > 0``,
+    else ``c_min``. (The thesis prints ``+ż_u``, which is negative wherever its condition
+    holds and would ask for less damping the harder the hub moves; the ideal groundhook
+    force on the hub, ``−c_gnd ż_u``, needs ``c = −c_gnd ż_u / (ż_s − ż_u)``.)
+    """
+    c_max = c_s + c_a
+    on = -zu_dot * stroke_dot > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(on, -zu_dot / stroke_dot, 0.0)
+    c = np.where(on, np.clip(alpha * c_max + (1 - alpha) * c_max * ratio, c_s, c_max), c_s)
+    return semi_active_force(c - c_s, stroke_dot)
+
+
+def sa_hybrid(zs_dot, zu_dot, stroke_dot, c_a, alpha) -> np.ndarray:
+    """Semi-active hybrid, eqs. 3.16–3.19 with ``G = c_a``.
+
+    ``σ_sh = ż_s`` where ``ż_s (ż_s − ż_u) > 0`` (else 0), ``σ_gh = ż_u`` where
+    ``−ż_u (ż_s − ż_u) > 0`` (else 0); the desired force ``−c_a (α σ_sh − (1 − α) σ_gh)`` is
+    realised by the damper, ``c_hyb`` clipped to [0, c_a].
+    """
+    sigma_sh = np.where(zs_dot * stroke_dot > 0, zs_dot, 0.0)
+    sigma_gh = np.where(-zu_dot * stroke_dot > 0, zu_dot, 0.0)
+    return clipped(-c_a * (alpha * sigma_sh - (1 - alpha) * sigma_gh), stroke_dot, c_a)
+
+
+def faster_than(zs_dot, zs_ddot, omega) -> np.ndarray:
+    """Frequency-range selector, eq. 4.8: ``z̈_s² − ω² ż_s² > 0`` ("faster than ω").
+
+    For ``ż_s = A sin(w t)`` it holds for the fraction of a period where
+    ``sin²(w t) < w² / (ω² + w²)`` (eq. 4.11). ``omega`` in rad/s.
+    """
+    return zs_ddot**2 - (omega * zs_dot) ** 2 > 0
+
+
+def sa_mixed_sh_add(zs_dot, zs_ddot, stroke_dot, c_a, alpha) -> np.ndarray:
+    """Mixed Skyhook–ADD (Savaresi & Spelta 2007; thesis eq. 4.7).
+
+    Below the selector frequency (``z̈_s² − α² ż_s² ≤ 0``) the 2-state Skyhook condition
+    ``ż_s (ż_s − ż_u) > 0`` switches the damper, above it the ADD condition
+    ``z̈_s (ż_s − ż_u) > 0``. (Eq. 4.7 prints ``ż_u − ż_s``; with the stroke sign of eqs. 3.7
+    and 3.9 that would make each branch the anti-skyhook, so the conditions of 3.7/3.9 are
+    used.) ``alpha`` in rad/s.
+    """
+    fast = faster_than(zs_dot, zs_ddot, alpha)
+    on = np.where(fast, zs_ddot * stroke_dot > 0, zs_dot * stroke_dot > 0)
+    return two_state(on, stroke_dot, c_a)
+
+
+# --- mixed SH/UNS band logic (thesis §4.3 as DESIGN §7.2 reads it) -------------------------
+
+
+def band_selects_skyhook(f_hz, f1, f2, f3) -> np.ndarray:
+    """Eq. 4.5: SH for ``f ≤ f1`` and ``f2 ≤ f ≤ f3``; UNS for ``f1 < f < f2`` and ``f > f3``."""
+    return (f_hz <= f1) | ((f_hz >= f2) & (f_hz <= f3))
+
+
+def frs_selects_skyhook(zs_dot, zs_ddot, f1, f2, f3) -> np.ndarray:
+    """The FRS form of eq. 4.5 (eq. 4.16 corrected, DESIGN §7.2).
+
+    SH where the vibration is not faster than f1, or faster than f2 and not faster than f3;
+    frequencies in Hz, turned into rad/s for the selector.
+    """
+    two_pi = 2 * np.pi
+    fast1 = faster_than(zs_dot, zs_ddot, two_pi * f1)
+    fast2 = faster_than(zs_dot, zs_ddot, two_pi * f2)
+    fast3 = faster_than(zs_dot, zs_ddot, two_pi * f3)
+    return ~fast1 | (fast2 & ~fast3)

@@ -1,0 +1,194 @@
+"""The CLI names of the control laws, their parameters (with units) and what they sense."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from unsprung.control import controllers as c
+from unsprung.errors import InputError
+from unsprung.quarter_car import QuarterCar
+
+
+@dataclass(frozen=True)
+class Param:
+    """One tunable parameter of a law."""
+
+    default: object
+    unit: str
+    description: str
+
+
+@dataclass(frozen=True)
+class LawSpec:
+    """A registered law: its class, kind, description, parameters and sensed signals."""
+
+    name: str
+    cls: type
+    kind: str
+    description: str
+    senses: tuple[str, ...]
+    params: dict[str, Param] = field(default_factory=dict)
+
+
+_ALPHA = Param(
+    0.5, "-", "weighting between the sky-/groundhook terms (a choice; thesis gives none)"
+)
+_CROSS = Param(
+    None, "Hz", "SH/UNS crossovers (f1, f2, f3); default: from each corner's quarter car"
+)
+
+LAWS: dict[str, LawSpec] = {
+    s.name: s
+    for s in (
+        LawSpec("passive", c.Passive, "passive", "no control force (the nominal model)", ()),
+        LawSpec("sh", c.ActiveSkyhook, "active", "active Skyhook F = -c_a zs'", ("zs_dot",)),
+        LawSpec("gh", c.ActiveGroundhook, "active", "active Groundhook F = +c_a zu'", ("zu_dot",)),
+        LawSpec(
+            "hybrid",
+            c.ActiveHybrid,
+            "active",
+            "active hybrid F = -c_a (a zs' - (1-a) zu')",
+            ("zs_dot", "zu_dot"),
+            {"alpha": _ALPHA},
+        ),
+        LawSpec(
+            "uns",
+            c.UnsprungNegativeSkyhook,
+            "active",
+            "Unsprung Negative Skyhook F = -c_a zu'",
+            ("zu_dot",),
+        ),  # fmt: skip
+        LawSpec(
+            "lqr",
+            c.LQR,
+            "active",
+            "full-state LQR on each corner's quarter car (eqs. 3.29-3.32)",
+            ("stroke", "zs_dot", "tyre_defl", "zu_dot"),
+            {
+                "q_c": Param(1.0, "s^4/m^2", "weight on sprung acceleration squared"),
+                "q_rh": Param(1.0e4, "1/m^2", "weight on tyre deflection squared (a choice)"),
+                "r_F": Param(1.0e-6, "1/N^2", "weight on control force squared (a choice)"),
+            },
+        ),
+        LawSpec(
+            "frs",
+            c.FRSMixed,
+            "mixed",
+            "mixed SH/UNS by frequency-range selectors (eq. 4.16)",
+            ("zs_dot", "zs_ddot", "zu_dot"),
+            {"crossovers_hz": _CROSS},
+        ),  # fmt: skip
+        LawSpec(
+            "stft",
+            c.STFTMixed,
+            "mixed",
+            "mixed SH/UNS by an STFT frequency estimate (eq. 4.17)",
+            ("zs_dot", "zs_ddot", "zu_dot"),
+            {
+                "crossovers_hz": _CROSS,
+                "fs_hz": Param(100.0, "Hz", "sample rate of the sprung accelerometer (eq. 4.14)"),
+                "window_s": Param(2.0, "s", "Hamming window length (bin 1/window_s)"),
+                "zero_pad": Param(1, "-", "FFT length as a multiple of the window"),
+                "interpolate": Param(False, "-", "parabolic peak interpolation"),
+            },
+        ),
+        LawSpec(
+            "sa-sh-2state",
+            c.SASkyhook2State,
+            "semi-active",
+            "Skyhook 2-state (eq. 3.7)",
+            ("zs_dot", "stroke_dot"),
+        ),  # fmt: skip
+        LawSpec(
+            "sa-sh-linear",
+            c.SASkyhookLinear,
+            "semi-active",
+            "Skyhook linear (eq. 3.8)",
+            ("zs_dot", "stroke_dot"),
+            {"alpha": _ALPHA},
+        ),  # fmt: skip
+        LawSpec(
+            "sa-sh-add",
+            c.SASkyhookADD,
+            "semi-active",
+            "Skyhook ADD (eq. 3.9)",
+            ("zs_ddot", "stroke_dot"),
+        ),  # fmt: skip
+        LawSpec(
+            "sa-gh-2state",
+            c.SAGroundhook2State,
+            "semi-active",
+            "Groundhook 2-state (3.13)",
+            ("zu_dot", "stroke_dot"),
+        ),  # fmt: skip
+        LawSpec(
+            "sa-gh-linear",
+            c.SAGroundhookLinear,
+            "semi-active",
+            "Groundhook linear (3.14)",
+            ("zu_dot", "stroke_dot"),
+            {"alpha": _ALPHA},
+        ),  # fmt: skip
+        LawSpec(
+            "sa-gh-add",
+            c.SAGroundhookADD,
+            "semi-active",
+            "Groundhook ADD (eq. 3.15)",
+            ("zu_ddot", "stroke_dot"),
+        ),  # fmt: skip
+        LawSpec(
+            "sa-hybrid",
+            c.SAHybrid,
+            "semi-active",
+            "hybrid (eqs. 3.16-3.19)",
+            ("zs_dot", "zu_dot", "stroke_dot"),
+            {"alpha": _ALPHA},
+        ),  # fmt: skip
+        LawSpec(
+            "sa-mixed-sh-add",
+            c.SAMixedSkyhookADD,
+            "semi-active",
+            "mixed Skyhook-ADD with a frequency-range selector (eq. 4.7)",
+            ("zs_dot", "zs_ddot", "stroke_dot"),
+            {
+                "f_alpha_hz": Param(
+                    3.3, "Hz", "selector frequency (a choice: ~ geometric mean of the resonances)"
+                )
+            },
+        ),
+    )
+}
+
+
+def law_names() -> list[str]:
+    """Every registered CLI name, in registry order."""
+    return list(LAWS)
+
+
+def get_law(name: str) -> LawSpec:
+    """The :class:`LawSpec` of ``name``; an unknown name is an :class:`InputError` listing all."""
+    try:
+        return LAWS[name]
+    except KeyError:
+        raise InputError(f"unknown controller {name!r}; choose one of: {', '.join(LAWS)}") from None
+
+
+def build_controller(name: str, corners: Sequence[QuarterCar], **overrides) -> c.Controller:
+    """Build the controller ``name`` for ``corners``, with parameters changed by ``overrides``.
+
+    Raises
+    ------
+    InputError
+        Unknown controller or parameter name.
+    """
+    spec = get_law(name)
+    unknown = set(overrides) - set(spec.params)
+    if unknown:
+        known = ", ".join(spec.params) or "none"
+        raise InputError(
+            f"controller {name!r}: unknown parameter {sorted(unknown)[0]!r} (parameters: {known})"
+        )
+    params = {k: p.default for k, p in spec.params.items()}
+    params.update(overrides)
+    return spec.cls(corners, **params)

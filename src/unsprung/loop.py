@@ -1,0 +1,82 @@
+"""The closed-loop step loop shared by the quarter-car rig and the full car.
+
+A *plant* owns the MuJoCo batch and knows how to sense its corners and apply forces; the
+loop asks it for the corner state at every control step, lets each controller compute the
+force for its own block of simulations, hands the forces back, records, and advances the
+physics by the number of physics steps per control step::
+
+    for k in range(n_control):
+        state = plant.sense()            # CornerState (n_sim, n_corner), filled in place
+        for group in groups:             # each controller owns a contiguous block of sims
+            f_c[group.rows] = group.controller(group.state)
+        plant.actuate(f_c)
+        plant.advance(k)                 # physics steps, inputs, checks, recording
+
+Controllers see views of the plant's state arrays (made once, never copied), so the Python
+cost per control step is one call per controller, not one per simulation.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from unsprung.control.controllers import Controller
+from unsprung.control.state import CornerState
+
+
+class Plant(Protocol):
+    """What the loop needs from a simulated vehicle."""
+
+    n_sim: int
+    n_corner: int
+    dt_control: float
+    state: CornerState
+
+    def sense(self) -> CornerState: ...
+
+    def actuate(self, f_c: np.ndarray) -> None: ...
+
+    def advance(self, k: int) -> None: ...
+
+
+@dataclass
+class ControllerGroup:
+    """A controller and the block of simulations ``rows`` it drives."""
+
+    controller: Controller
+    rows: slice
+    state: CornerState | None = None
+
+
+def assign(controllers: Sequence[Controller], sims_each: int = 1) -> list[ControllerGroup]:
+    """Give each controller a contiguous block of ``sims_each`` simulations, in order."""
+    return [
+        ControllerGroup(c, slice(i * sims_each, (i + 1) * sims_each))
+        for i, c in enumerate(controllers)
+    ]
+
+
+def run_closed_loop(plant: Plant, groups: Sequence[ControllerGroup], n_control: int) -> None:
+    """Run ``n_control`` control steps of ``plant`` under ``groups``.
+
+    Each controller is reset for its block size and the plant's control period first.
+    """
+    covered = np.zeros(plant.n_sim, dtype=int)
+    for g in groups:
+        covered[g.rows] += 1
+        g.controller.reset(len(range(*g.rows.indices(plant.n_sim))), plant.dt_control)
+        g.state = plant.state.rows(g.rows)
+    if np.any(covered != 1):
+        raise ValueError("every simulation must be driven by exactly one controller")
+    f_c = np.zeros((plant.n_sim, plant.n_corner))
+    blocks = [(g.controller, g.rows, g.state) for g in groups]
+    for k in range(n_control):
+        plant.sense()
+        for controller, rows, state in blocks:
+            f_c[rows] = controller(state)
+        plant.actuate(f_c)
+        plant.advance(k)

@@ -1,0 +1,170 @@
+"""Control laws, estimators and the registry."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from unsprung.control import CornerState, build_controller, get_law, law_names, laws
+from unsprung.control.estimators import STFTEstimator
+from unsprung.errors import InputError
+from unsprung.qc_inputs import bump
+from unsprung.qc_rig import simulate_quarter_car
+from unsprung.quarter_car import IWM
+
+ALL_NAMES = [
+    "passive", "sh", "gh", "hybrid", "uns", "lqr", "frs", "stft", "sa-sh-2state",
+    "sa-sh-linear", "sa-sh-add", "sa-gh-2state", "sa-gh-linear", "sa-gh-add", "sa-hybrid",
+    "sa-mixed-sh-add",
+]  # fmt: skip
+
+
+def test_registry_has_every_cli_name():
+    assert sorted(law_names()) == sorted(ALL_NAMES)
+    for name in ALL_NAMES:
+        spec = get_law(name)
+        for p in spec.params.values():
+            assert p.unit and p.description
+
+
+def test_unknown_controller_lists_the_names():
+    with pytest.raises(InputError) as info:
+        build_controller("skyhook2", [IWM])
+    for name in ALL_NAMES:
+        assert name in str(info.value)
+
+
+def test_unknown_parameter_is_named():
+    with pytest.raises(InputError, match="'beta'"):
+        build_controller("hybrid", [IWM], beta=0.3)
+
+
+def test_every_law_runs_one_second_without_nan():
+    road = bump(total_s=1.0, start_s=0.2)  # the bump sits inside the first second
+    trace, _ = simulate_quarter_car(ALL_NAMES, road)
+    for i, name in enumerate(ALL_NAMES):
+        assert np.all(np.isfinite(trace.z_s[:, i])), name
+        assert np.all(np.isfinite(trace.f_c[:, i])), name
+    # the bump moved every car, and every active law pushed
+    assert np.all(np.ptp(trace.z_s, axis=0) > 0.01)
+    active = [i for i, n in enumerate(ALL_NAMES) if n != "passive"]
+    assert np.all(np.max(np.abs(trace.f_c[:, active]), axis=0) > 1.0)
+
+
+def _state(values):
+    zs, zsd, zu, zud, sd = values
+    return CornerState(zs, zsd, zu, zud, np.zeros_like(zs), sd, np.zeros_like(zs))
+
+
+def test_active_law_signs_follow_design():
+    # DESIGN §2: SH −c_a ż_s, GH +c_a ż_u, hybrid −c_a(α ż_s − (1−α) ż_u), UNS −c_a ż_u
+    one = np.ones((1, 1))
+    s = _state((2 * one, 0 * one, 3 * one, 0 * one, -1 * one))
+    c_a = IWM.c_a
+    expect = {
+        "sh": -c_a * 2,
+        "gh": c_a * 3,
+        "uns": -c_a * 3,
+        "hybrid": -c_a * (0.25 * 2 - 0.75 * 3),
+    }
+    for name, f in expect.items():
+        ctrl = build_controller(name, [IWM], **({"alpha": 0.25} if name == "hybrid" else {}))
+        assert ctrl(s)[0, 0] == pytest.approx(f), name
+
+
+SEMI_ACTIVE = [n for n in ALL_NAMES if n.startswith("sa-")]
+corner = arrays(
+    np.float64, (8, 1), elements=st.floats(-5, 5, allow_nan=False, allow_infinity=False)
+)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.sampled_from(SEMI_ACTIVE), corner, corner, corner, corner)
+def test_semi_active_laws_never_add_energy(name, zs_dot, zs_ddot, zu_dot, zu_ddot):
+    stroke_dot = zs_dot - zu_dot
+    s = CornerState(zs_dot, zs_ddot, zu_dot, zu_ddot, np.zeros_like(zs_dot), stroke_dot,
+                    np.zeros_like(zs_dot))  # fmt: skip
+    ctrl = build_controller(name, [IWM])
+    ctrl.reset(len(zs_dot), 1e-3)
+    f = ctrl(s)
+    # dissipative, and no more than the c_a of damping the damper can add
+    assert np.all(f * stroke_dot <= 1e-12)
+    assert np.all(np.abs(f) <= IWM.c_a * np.abs(stroke_dot) + 1e-9)
+
+
+@pytest.mark.parametrize("ratio", [0.3, 0.7, 1.0, 1.5, 3.0, 10.0])
+def test_frs_fraction_matches_eq_4_11(ratio):
+    # ż_s = A sin(ωt): "faster than α" holds where sin²(ωt) < ω²/(α² + ω²) (eq. 4.11), a
+    # fraction (2/π)·asin(ω/√(α²+ω²)) of a period for uniformly distributed phase
+    alpha = 2 * np.pi * 4.0
+    omega = ratio * alpha
+    t = (np.arange(100_000) + 0.5) / 100_000 * 2 * np.pi / omega
+    amp = 0.3
+    faster = laws.faster_than(amp * np.sin(omega * t), amp * omega * np.cos(omega * t), alpha)
+    expected = 2 / np.pi * np.arcsin(omega / np.hypot(alpha, omega))
+    assert faster.mean() == pytest.approx(expected, abs=0.02)
+
+
+def test_band_logic_of_design_7_2():
+    f1, f2, f3 = 1.75, 8.72, 9.57
+    f = np.array([0.0, 1.0, 1.75, 1.8, 5.0, 8.72, 9.0, 9.57, 9.6, 20.0])
+    sh = laws.band_selects_skyhook(f, f1, f2, f3)
+    assert sh.tolist() == [True, True, True, False, False, True, True, True, False, False]
+
+
+@pytest.mark.parametrize("interpolate", [False, True])
+@pytest.mark.parametrize("f_hz", [1.0, 3.0, 7.0, 12.0, 7.3])
+def test_stft_estimates_pure_sines_within_one_bin(f_hz, interpolate):
+    est = STFTEstimator(interpolate=interpolate)
+    est.reset((1,))
+    t = np.arange(est.n) / est.fs_hz  # exactly one window
+    for x in 0.5 * np.sin(2 * np.pi * f_hz * t + 0.3):
+        out = est.push(np.array([x]))
+    tol = est.bin_hz if not interpolate else 0.1 * est.bin_hz
+    assert abs(out[0] - f_hz) <= tol
+
+
+def test_stft_is_zero_before_the_window_fills_and_at_rest():
+    est = STFTEstimator()
+    est.reset((2,))
+    for _ in range(est.n - 1):
+        out = est.push(np.array([1.0, 0.0]))
+    assert np.all(out == 0.0)
+    out = est.push(np.array([1.0, 0.0]))
+    assert out[1] == 0.0  # still at rest: no vibration, estimate 0 Hz
+
+
+def test_stft_tracks_a_slow_chirp():
+    est = STFTEstimator(interpolate=True)
+    est.reset((1,))
+    fs, duration = est.fs_hz, 60.0
+    t = np.arange(int(duration * fs)) / fs
+    f_inst = 1.0 + 9.0 * t / duration  # 1 → 10 Hz over 60 s: 0.15 Hz/s
+    x = np.sin(2 * np.pi * np.cumsum(f_inst) / fs)
+    est_f = np.array([est.push(np.array([xi]))[0] for xi in x])
+    # the window centre lags the newest sample by half a window (1 s, 0.15 Hz)
+    lagged = 1.0 + 9.0 * np.clip(t - 1.0, 0, None) / duration
+    after = t > 2.0
+    assert np.max(np.abs(est_f[after] - lagged[after])) < est.bin_hz
+
+
+def test_stft_rejects_bad_settings():
+    with pytest.raises(ValueError, match="zero_pad"):
+        STFTEstimator(zero_pad=0)
+    ctrl = build_controller("stft", [IWM])
+    with pytest.raises(ValueError, match="sensor period"):
+        ctrl.reset(1, 0.003)  # 3 ms is not a whole fraction of 10 ms
+
+
+def test_mixed_controllers_take_crossovers_from_the_corner():
+    from unsprung.quarter_car import crossovers_hz
+
+    ctrl = build_controller("frs", [IWM, IWM.with_(m_u=70.0)])
+    np.testing.assert_allclose(
+        ctrl.f2, [crossovers_hz(IWM)[1], crossovers_hz(IWM.with_(m_u=70))[1]]
+    )
+    given = build_controller("stft", [IWM], crossovers_hz=(1.0, 5.0, 6.0))
+    assert given.f1[0] == 1.0 and given.f3[0] == 6.0
+    with pytest.raises(ValueError, match="increasing"):
+        build_controller("frs", [IWM], crossovers_hz=(5.0, 1.0, 6.0))
