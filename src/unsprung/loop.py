@@ -29,12 +29,18 @@ from unsprung.control.state import CornerState
 
 
 class Plant(Protocol):
-    """What the loop needs from a simulated vehicle."""
+    """What the loop needs from a simulated vehicle.
+
+    ``mode`` (int8) and ``f_est`` (float) are ``(n_sim, n_corner)`` arrays the controllers
+    write their switching mode and estimated frequency into, for the plant to record.
+    """
 
     n_sim: int
     n_corner: int
     dt_control: float
     state: CornerState
+    mode: np.ndarray
+    f_est: np.ndarray
 
     def sense(self) -> CornerState: ...
 
@@ -68,7 +74,8 @@ def run_closed_loop(plant: Plant, groups: Sequence[ControllerGroup], n_control: 
     covered = np.zeros(plant.n_sim, dtype=int)
     for g in groups:
         covered[g.rows] += 1
-        g.controller.reset(len(range(*g.rows.indices(plant.n_sim))), plant.dt_control)
+        n = len(range(*g.rows.indices(plant.n_sim)))
+        g.controller.reset(n, plant.dt_control, plant.mode[g.rows], plant.f_est[g.rows])
         g.state = plant.state.rows(g.rows)
     if np.any(covered != 1):
         raise ValueError("every simulation must be driven by exactly one controller")

@@ -8,8 +8,10 @@ that holding the start value would add.
   A = 10 mm, followed by a quiet tail so the response rings down inside the record (which
   makes the FFT-ratio FRF estimate exact for a linear system);
 - bump: a single raised-cosine (haversine) bump, ``z_r = h/2 (1 − cos(2π (t − t0)/T_b))``,
-  h = 60 mm, starting at t0 = 5 s; the duration ``T_b`` = 0.3 s is our choice (at 36 km/h
-  a 3 m long bump), since the thesis shows the bump (Fig. 2.4) without its length;
+  h = 60 mm, starting at t0 = 5 s. The thesis shows the bump (Fig. 2.4) without its
+  length; ``T_b`` = 0.55 s is our choice, made so the passive IWM car's VDV_v comes out at
+  Table 5.1's nominal (1.346 against 1.349 m/s^1.75; at 36 km/h a 5.5 m long bump). The
+  other 24 numbers of the table are then comparisons, not fits;
 - random: the algorithm of §5.5 — Gaussian white noise, FFT, band 0.1–30 Hz kept, flat to
   5 Hz and −3 dB/octave above (PSD ∝ 1/f), inverse FFT, zero mean and unit standard
   deviation, times A = 10 mm; fixed seed, 100 s (our choice of duration).
@@ -78,7 +80,7 @@ def chirp(
 def bump(
     dt: float = 1e-3,
     height_m: float = 0.06,
-    duration_s: float = 0.3,
+    duration_s: float = 0.55,
     start_s: float = 5.0,
     total_s: float = 10.0,
 ) -> RoadInput:

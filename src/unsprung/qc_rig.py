@@ -111,23 +111,22 @@ class QuarterCarRig:
         self.qacc = self.batch.bind("qacc")
         self.ctrl = self.batch.bind("ctrl")
         self.state = CornerState.zeros(n_sim, 1)
+        self.mode = np.zeros((n_sim, 1), dtype=np.int8)
+        self.f_est = np.full((n_sim, 1), np.nan)
         self._i_tyre = model.joint("tyre").qposadr[0]
         self._i_susp = model.joint("susp").qposadr[0]
         self._a_damper = model.actuator("damper_act").id
         self._a_road = model.actuator("road_act").id
+        # raw rows recorded per step; the named signals are derived once after the run
         n = road.n_steps
-        shape = (n, n_sim)
-        self.trace = QCTrace(
-            t=(np.arange(n) + 1) * road.dt,
-            z_r=np.broadcast_to(road.z_r[:, None], shape),
-            **{
-                k: np.zeros(shape)
-                for k in ("z_s", "z_u", "zs_dot", "zu_dot", "zs_ddot", "zu_ddot", "f_c", "f_z")
-            },
-            mode=np.zeros(shape, dtype=np.int8),
-            f_est=np.full(shape, np.nan),
-        )
-        self.groups = []
+        self._z_r_end = 0.5 * (road.z_r + np.append(road.z_r[1:], road.z_r[-1]))
+        self._road_force = self.params.k_t * road.z_r + self.params.c_t * road.zr_dot
+        self._qpos = np.zeros((n, n_sim, 2))
+        self._qvel = np.zeros((n, n_sim, 2))
+        self._qacc = np.zeros((n, n_sim, 2))
+        self._f_c = np.zeros((n, n_sim))
+        self._mode = np.zeros((n, n_sim), dtype=np.int8)
+        self._f_est = np.zeros((n, n_sim))
 
     def sense(self) -> CornerState:
         s, it, isu = self.state, self._i_tyre, self._i_susp
@@ -142,30 +141,49 @@ class QuarterCarRig:
 
     def actuate(self, f_c: np.ndarray) -> None:
         self.ctrl[:, self._a_damper] = f_c[:, 0]
-        self._f_c = f_c
+        self._f_c_now = f_c[:, 0]
 
     def advance(self, k: int) -> None:
-        p, road = self.params, self.road
-        self.ctrl[:, self._a_road] = p.k_t * road.z_r[k] + p.c_t * road.zr_dot[k]
+        self.ctrl[:, self._a_road] = self._road_force[k]
         self.batch.step()
-        tr, it, isu = self.trace, self._i_tyre, self._i_susp
-        tr.z_u[k] = self.qpos[:, it]
-        tr.z_s[k] = self.qpos[:, it] + self.qpos[:, isu]
-        tr.zu_dot[k] = self.qvel[:, it]
-        tr.zs_dot[k] = self.qvel[:, it] + self.qvel[:, isu]
-        tr.zu_ddot[k] = self.qacc[:, it]
-        tr.zs_ddot[k] = self.qacc[:, it] + self.qacc[:, isu]
-        tr.f_c[k] = self._f_c[:, 0]
-        # road height at the end of the step, between the two midpoint samples (O(dt²))
-        z_r_end = 0.5 * (road.z_r[k] + road.z_r[min(k + 1, road.n_steps - 1)])
-        tr.f_z[k] = self.static_tyre_load - p.k_t * (tr.z_u[k] - z_r_end)
-        for g in self.groups:
-            tr.mode[k, g.rows] = g.controller.mode[:, 0]
-            tr.f_est[k, g.rows] = g.controller.f_est[:, 0]
-        self._z_r_now = z_r_end
-        if not np.all(np.isfinite(tr.z_s[k])):
-            bad = int(np.flatnonzero(~np.isfinite(tr.z_s[k]))[0])
-            raise SimulationError("state is not finite (NaN or inf)", (k + 1) * road.dt, bad)
+        self._qpos[k] = self.qpos
+        self._qvel[k] = self.qvel
+        self._qacc[k] = self.qacc
+        self._f_c[k] = self._f_c_now
+        self._mode[k] = self.mode[:, 0]
+        self._f_est[k] = self.f_est[:, 0]
+        self._z_r_now = self._z_r_end[k]
+        if k % 100 == 99 or k == self.road.n_steps - 1:
+            self._check_finite(k)
+
+    def _check_finite(self, k: int) -> None:
+        """Raise at the first non-finite state in the last block of steps."""
+        block = self._qpos[max(0, k - 99) : k + 1]
+        if np.all(np.isfinite(block)):
+            return
+        step, sim = np.argwhere(~np.isfinite(block).all(axis=2))[0]
+        t = (max(0, k - 99) + step + 1) * self.road.dt
+        raise SimulationError("state is not finite (NaN or inf)", t, int(sim))
+
+    def trace(self) -> QCTrace:
+        """The named signals of the run (z_s = z_u + stroke; F_z from the tyre spring)."""
+        it, isu = self._i_tyre, self._i_susp
+        z_u = self._qpos[..., it]
+        p = self.params
+        return QCTrace(
+            t=(np.arange(self.road.n_steps) + 1) * self.road.dt,
+            z_r=np.broadcast_to(self.road.z_r[:, None], z_u.shape),
+            z_s=z_u + self._qpos[..., isu],
+            z_u=z_u,
+            zs_dot=self._qvel[..., it] + self._qvel[..., isu],
+            zu_dot=self._qvel[..., it],
+            zs_ddot=self._qacc[..., it] + self._qacc[..., isu],
+            zu_ddot=self._qacc[..., it],
+            f_c=self._f_c,
+            f_z=self.static_tyre_load - p.k_t * (z_u - self._z_r_end[:, None]),
+            mode=self._mode,
+            f_est=self._f_est,
+        )
 
     def set_initial_state(self, x0: tuple[float, float, float, float]) -> None:
         """Start every simulation from ``(stroke, ż_s, z_u − z_r, ż_u)`` off equilibrium."""
@@ -176,10 +194,9 @@ class QuarterCarRig:
         self.qvel[:, self._i_susp] = zs_dot - zu_dot
 
     def run(self, groups) -> QCTrace:
-        self.groups = groups
         self._z_r_now = 0.0
         run_closed_loop(self, groups, self.road.n_steps)
-        return self.trace
+        return self.trace()
 
 
 def check_linear_stability(controller: Controller, qc: QuarterCar) -> None:
@@ -191,22 +208,27 @@ def check_linear_stability(controller: Controller, qc: QuarterCar) -> None:
     check_stable(state_space(qc, g_s, g_u)[0], f"quarter car with {controller.name}")
 
 
+Variant = str | tuple[str, dict]
+
+
 def simulate_quarter_car(
-    names: Sequence[str],
+    variants: Sequence[Variant],
     road: RoadInput,
     qc: QuarterCar = IWM,
-    overrides: dict[str, dict] | None = None,
     x0: tuple[float, float, float, float] | None = None,
 ) -> tuple[QCTrace, list[Controller]]:
-    """Run each named controller on the rig over ``road``, all in one batch.
+    """Run each controller variant on the rig over ``road``, all in one batch.
 
-    ``x0`` optionally starts every car off equilibrium (stroke m, ż_s m/s, tyre deflection
-    m, ż_u m/s). Returns the trace (column ``i`` is ``names[i]``) and the controllers.
+    A variant is a registry name or ``(name, parameter overrides)``. ``x0`` optionally
+    starts every car off equilibrium (stroke m, ż_s m/s, tyre deflection m, ż_u m/s).
+    Returns the trace (column ``i`` is variant ``i``) and the controllers.
     """
     model = rig_model(qc, timestep=road.dt)
     params = rig_parameters(model, qc.c_a)
-    overrides = overrides or {}
-    controllers = [build_controller(n, [params], **overrides.get(n, {})) for n in names]
+    controllers = []
+    for v in variants:
+        name, overrides = (v, {}) if isinstance(v, str) else v
+        controllers.append(build_controller(name, [params], **overrides))
     for c in controllers:
         check_linear_stability(c, params)
     rig = QuarterCarRig(model, road, len(controllers), qc.c_a)

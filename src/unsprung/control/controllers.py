@@ -37,12 +37,26 @@ class Controller:
         self.n_corner = len(corners)
         self.reset(1, 1e-3)
 
-    def reset(self, n_sim: int, dt_control: float) -> None:
-        """Prepare for ``n_sim`` simulations stepped every ``dt_control`` seconds."""
+    def reset(
+        self,
+        n_sim: int,
+        dt_control: float,
+        mode: np.ndarray | None = None,
+        f_est: np.ndarray | None = None,
+    ) -> None:
+        """Prepare for ``n_sim`` simulations stepped every ``dt_control`` seconds.
+
+        ``mode`` and ``f_est`` may be views into a plant's arrays (shape
+        ``(n_sim, n_corner)``); the controller then writes its outputs there in place, so
+        recording them costs nothing per controller.
+        """
         self.n_sim = n_sim
         self.dt_control = dt_control
-        self.mode = np.zeros((n_sim, self.n_corner), dtype=np.int8)
-        self.f_est = np.full((n_sim, self.n_corner), np.nan)
+        shape = (n_sim, self.n_corner)
+        self.mode = np.zeros(shape, dtype=np.int8) if mode is None else mode
+        self.f_est = np.empty(shape) if f_est is None else f_est
+        self.mode[...] = 0
+        self.f_est[...] = np.nan
 
     def __call__(self, s: CornerState) -> np.ndarray:
         return self.force(s)
@@ -236,8 +250,8 @@ class STFTMixed(MixedSkyhookUNS):
         )
         super().__init__(corners, **params)
 
-    def reset(self, n_sim, dt_control):
-        super().reset(n_sim, dt_control)
+    def reset(self, n_sim, dt_control, mode=None, f_est=None):
+        super().reset(n_sim, dt_control, mode, f_est)
         decimation = self.estimator.fs_hz * dt_control
         # the estimator samples every `every` control steps; the control rate must be an
         # integer multiple of the sensor rate so samples are evenly spaced
@@ -253,6 +267,6 @@ class STFTMixed(MixedSkyhookUNS):
 
     def select_skyhook(self, s):
         if self._calls % self.every == 0:
-            self.f_est = self.estimator.push(s.zs_ddot)
+            self.f_est[...] = self.estimator.push(s.zs_ddot)
         self._calls += 1
         return laws.band_selects_skyhook(self.f_est, self.f1, self.f2, self.f3)

@@ -78,9 +78,13 @@ def clipped(f_desired: np.ndarray, stroke_dot: np.ndarray, c_a) -> np.ndarray:
 
     ``c_ctrl = clip(−f_desired / (ż_s − ż_u), 0, c_a)``; at zero stroke velocity no force.
     """
-    with np.errstate(divide="ignore", invalid="ignore"):
-        c_ctrl = np.where(stroke_dot != 0.0, -f_desired / stroke_dot, 0.0)
-    return semi_active_force(np.clip(c_ctrl, 0.0, c_a), stroke_dot)
+    c_ctrl = _ratio(-f_desired, stroke_dot, stroke_dot != 0.0)
+    return semi_active_force(np.minimum(np.maximum(c_ctrl, 0.0), c_a), stroke_dot)
+
+
+def _ratio(num: np.ndarray, den: np.ndarray, where: np.ndarray) -> np.ndarray:
+    """``num / den`` where ``where`` holds (``den`` non-zero there), else 0."""
+    return np.divide(num, den, out=np.zeros(np.broadcast(num, den).shape), where=where)
 
 
 def sa_skyhook_linear(zs_dot, stroke_dot, c_s, c_a, alpha) -> np.ndarray:
@@ -89,12 +93,15 @@ def sa_skyhook_linear(zs_dot, stroke_dot, c_s, c_a, alpha) -> np.ndarray:
     ``α_sh = 1`` is the 2-state law; ``α_sh = 0`` the clipped ideal skyhook with
     ``c_sky = c_max``. Outside the condition ``c = c_min``.
     """
-    c_max = c_s + c_a
     on = zs_dot * stroke_dot > 0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(on, zs_dot / stroke_dot, 0.0)
-    c = np.where(on, np.clip(alpha * c_max + (1 - alpha) * c_max * ratio, c_s, c_max), c_s)
-    return semi_active_force(c - c_s, stroke_dot)
+    return _linear_damping(on, _ratio(zs_dot, stroke_dot, on), stroke_dot, c_s, c_a, alpha)
+
+
+def _linear_damping(on, ratio, stroke_dot, c_s, c_a, alpha) -> np.ndarray:
+    """The damper force of ``c = sat(α c_max + (1 − α) c_max·ratio)`` where ``on``, else c_min."""
+    c_max = c_s + c_a
+    c = np.minimum(np.maximum(alpha * c_max + (1 - alpha) * c_max * ratio, c_s), c_max)
+    return semi_active_force(np.where(on, c - c_s, 0.0), stroke_dot)
 
 
 def sa_groundhook_linear(zu_dot, stroke_dot, c_s, c_a, alpha) -> np.ndarray:
@@ -105,12 +112,8 @@ def sa_groundhook_linear(zu_dot, stroke_dot, c_s, c_a, alpha) -> np.ndarray:
     holds and would ask for less damping the harder the hub moves; the ideal groundhook
     force on the hub, ``−c_gnd ż_u``, needs ``c = −c_gnd ż_u / (ż_s − ż_u)``.)
     """
-    c_max = c_s + c_a
     on = -zu_dot * stroke_dot > 0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(on, -zu_dot / stroke_dot, 0.0)
-    c = np.where(on, np.clip(alpha * c_max + (1 - alpha) * c_max * ratio, c_s, c_max), c_s)
-    return semi_active_force(c - c_s, stroke_dot)
+    return _linear_damping(on, _ratio(-zu_dot, stroke_dot, on), stroke_dot, c_s, c_a, alpha)
 
 
 def sa_hybrid(zs_dot, zu_dot, stroke_dot, c_a, alpha) -> np.ndarray:

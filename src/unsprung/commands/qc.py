@@ -1,0 +1,113 @@
+"""``unsprung qc …``: the quarter-car study (crossovers, frequency responses, the study)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from unsprung.errors import InputError
+from unsprung.quarter_car import IWM, QuarterCar
+
+#: CLI flag → QuarterCar field, unit.
+PARAM_FLAGS = {
+    "m_s": ("--m-s", "KG", "sprung mass"),
+    "m_u": ("--m-u", "KG", "unsprung mass"),
+    "k_s": ("--k-s", "N/M", "suspension stiffness"),
+    "c_s": ("--c-s", "NS/M", "passive suspension damping"),
+    "k_t": ("--k-t", "N/M", "tyre stiffness"),
+    "c_a": ("--c-a", "NS/M", "active damping coefficient"),
+}
+
+
+def _add_params(p: argparse.ArgumentParser) -> None:
+    for field, (flag, unit, what) in PARAM_FLAGS.items():
+        default = getattr(IWM, field)
+        p.add_argument(flag, dest=field, type=float, metavar=unit, default=default,
+                       help=f"{what} (default {default:g}, the IWM quarter car)")  # fmt: skip
+
+
+def _quarter_car(args: argparse.Namespace) -> QuarterCar:
+    values = {f: getattr(args, f) for f in PARAM_FLAGS}
+    try:
+        return IWM.with_(**values)
+    except ValueError as exc:
+        field = next((f for f in PARAM_FLAGS if f in str(exc)), None)
+        flag = PARAM_FLAGS[field][0] if field else "a parameter"
+        raise InputError(f"{flag}: {exc}") from None
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    qc = sub.add_parser("qc", help="quarter-car study: crossovers, frequency responses, study")
+    qsub = qc.add_subparsers(dest="qc_command", metavar="QC_COMMAND", required=True)
+
+    p = qsub.add_parser("crossovers", help="SH/UNS crossover frequencies f1 < f2 < f3")
+    _add_params(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run_crossovers)
+
+    p = qsub.add_parser("frf", help="frequency responses of one controller to road displacement")
+    p.add_argument("--controller", required=True, metavar="NAME", help="a registered law")
+    p.add_argument("--source", choices=("analytic", "mujoco"), default="analytic",
+                   help="exact linear model or the MuJoCo rig driven by a chirp")  # fmt: skip
+    _add_params(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run_frf)
+
+    p = qsub.add_parser("study", help="rebuild the thesis's quarter-car figures and tables")
+    p.add_argument("--out", default="results/qc", metavar="DIR", help="output directory")
+    p.set_defaults(func=run_study)
+
+
+def run_crossovers(args: argparse.Namespace) -> int:
+    from unsprung.quarter_car import crossovers_hz
+
+    qc = _quarter_car(args)
+    try:
+        f1, f2, f3 = crossovers_hz(qc)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    if args.json:
+        print(json.dumps({"f1_hz": f1, "f2_hz": f2, "f3_hz": f3}))
+    else:
+        print(f"SH/UNS crossovers: f1 = {f1:.4f} Hz, f2 = {f2:.4f} Hz, f3 = {f3:.4f} Hz")
+        print("mixed laws use SH for f <= f1 and f2 <= f <= f3, UNS otherwise")
+    return 0
+
+
+def run_frf(args: argparse.Namespace) -> int:
+    from unsprung.control.registry import get_law
+    from unsprung.qc_frf import RESPONSES, analytic_response, default_grid, rig_responses
+
+    get_law(args.controller)
+    qc = _quarter_car(args)
+    try:
+        if args.source == "analytic":
+            f_hz = default_grid()
+            resp = analytic_response(args.controller, f_hz, qc)
+        else:
+            f_hz, responses, _ = rig_responses([args.controller], qc)
+            resp = responses[0]
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    if args.json:
+        out = {"controller": args.controller, "source": args.source, "f_hz": f_hz.tolist()}
+        out.update({k: [None if math.isnan(v) else float(v) for v in resp[k]] for k in RESPONSES})
+        print(json.dumps(out))
+        return 0
+    print(f"{args.controller} ({args.source}): |H| to road displacement")
+    heads = ("f [Hz]", "z_s acc 1/s2", "z_s disp", "z_u acc 1/s2", "tyre defl")
+    print(" ".join(f"{h:>{w}}" for h, w in zip(heads, (8, 14, 10, 14, 10), strict=True)))
+    for i in range(0, f_hz.size, 6):
+        print(f"{f_hz[i]:8.3f} " + " ".join(f"{resp[k][i]:{w}.4g}" for k, w in
+              zip(RESPONSES, (14, 10, 14, 10), strict=True)))  # fmt: skip
+    return 0
+
+
+def run_study(args: argparse.Namespace) -> int:
+    from unsprung.qc_study import run_study as study
+
+    study(args.out, progress=lambda msg: print(msg, file=sys.stderr, flush=True))
+    print(f"{args.out}/summary.md")
+    return 0

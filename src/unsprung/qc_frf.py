@@ -1,0 +1,98 @@
+"""Quarter-car frequency responses of any registered law: analytic or from the MuJoCo rig.
+
+Analytic responses exist for the linear laws (passive, sh, gh, hybrid, uns) and for LQR;
+the rig's come from a chirp (:func:`unsprung.qc_inputs.chirp`) through the FFT-ratio
+estimator of :mod:`unsprung.frf`, reduced to 1/24-octave bands. Magnitudes are of the
+response to road displacement: sprung and unsprung acceleration in 1/s², sprung
+displacement and tyre deflection dimensionless.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from unsprung.control.registry import build_controller, get_law
+from unsprung.errors import InputError
+from unsprung.frf import band_average, fft_ratio, log_grid
+from unsprung.qc_inputs import RoadInput, chirp
+from unsprung.qc_rig import Variant, simulate_quarter_car
+from unsprung.quarter_car import IWM, QuarterCar, check_stable, frequency_response
+
+RESPONSES = ("sprung_acc", "sprung_disp", "unsprung_acc", "tyre_defl")
+LINEAR_LAWS = ("passive", "sh", "gh", "hybrid", "uns")
+
+
+def default_grid() -> np.ndarray:
+    """1/24-octave band centres from 0.3 to 30 Hz."""
+    return log_grid(0.3, 30.0, 24)
+
+
+def lqr_response(qc: QuarterCar, f_hz: np.ndarray, **params) -> dict[str, np.ndarray]:
+    """Exact responses of the LQR closed loop to road displacement (``ż_r = s z_r``)."""
+    design = build_controller("lqr", [qc], **params).designs[0]
+    a_cl = design.closed_loop()
+    check_stable(a_cl, "LQR closed loop")
+    s = 2j * np.pi * np.asarray(f_hz, dtype=float)
+    x = np.linalg.solve(s[:, None, None] * np.eye(4) - a_cl, (design.e * s[:, None])[..., None])
+    x = x[..., 0]  # (n_f, 4) per unit road displacement
+    stroke, _, tyre, _ = x.T
+    sprung_acc = x @ a_cl[1]
+    unsprung_acc = x @ a_cl[3] + design.e[3] * s
+    return {
+        "sprung_acc": np.abs(sprung_acc),
+        "sprung_disp": np.abs(stroke + tyre + 1.0),
+        "unsprung_acc": np.abs(unsprung_acc),
+        "tyre_defl": np.abs(tyre),
+    }
+
+
+def analytic_response(
+    name: str, f_hz: np.ndarray, qc: QuarterCar = IWM, **params
+) -> dict[str, np.ndarray]:
+    """Magnitudes of the exact responses of a linear law (or LQR)."""
+    get_law(name)
+    if name == "lqr":
+        return lqr_response(qc, f_hz, **params)
+    if name not in LINEAR_LAWS:
+        raise InputError(
+            f"controller {name!r} switches or saturates and has no analytic response;"
+            " use --source mujoco"
+        )
+    return frequency_response(qc, f_hz, name, params.get("alpha", 0.5)).magnitudes()
+
+
+def rig_responses(
+    variants: Sequence[Variant],
+    qc: QuarterCar = IWM,
+    road: RoadInput | None = None,
+    f_hz: np.ndarray | None = None,
+):
+    """Band-averaged responses of each controller variant on the rig driven by a chirp.
+
+    Returns
+    -------
+    f_hz : ndarray
+    responses : list of dict
+        One dict of :data:`RESPONSES` magnitudes per variant.
+    trace : QCTrace
+        The raw trace (for plots of the STFT estimate and switching).
+    """
+    road = road or chirp()
+    f_hz = default_grid() if f_hz is None else f_hz
+    trace, _ = simulate_quarter_car(variants, road, qc)
+    z_r_end = 0.5 * (road.z_r + np.append(road.z_r[1:], 0.0))
+    outputs = {
+        "sprung_acc": trace.zs_ddot,
+        "sprung_disp": trace.z_s,
+        "unsprung_acc": trace.zu_ddot,
+        "tyre_defl": trace.z_u - z_r_end[:, None],
+    }
+    f, x_spec, _ = fft_ratio(road.z_r, road.z_r, road.dt)
+    gains = {}
+    for key, y in outputs.items():
+        _, _, y_spec = fft_ratio(road.z_r, y, road.dt)
+        gains[key] = band_average(f, x_spec, y_spec, f_hz)
+    responses = [{k: gains[k][:, i] for k in RESPONSES} for i in range(len(variants))]
+    return f_hz, responses, trace

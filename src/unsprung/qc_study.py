@@ -1,0 +1,421 @@
+"""The thesis's quarter-car study rebuilt: responses, performance planes, bump and random road.
+
+:func:`run_study` writes to one directory:
+
+- ``fig_*.png`` four-panel responses (sprung acceleration, sprung displacement, unsprung
+  acceleration, tyre deflection; log frequency axis) like thesis Figs. 2.2, 3.4, 3.7, 3.10,
+  3.12, 3.13, 5.2, 5.4; Fig. 4.1 (SH vs UNS with the crossovers);
+- ``plane_*.png`` normalised performance planes ``J_rh`` against ``J_c`` with the passive
+  ``c_s`` sweep 100–10 000 N·s/m, like Figs. 2.3, 3.5, 3.8, 3.11, 3.14, 5.3, 5.5;
+- ``table_5_1_bump.csv``, ``table_5_2_random.csv`` (a_peak, VDV_v, VDV_ms, σ_Fz, e_c for FRS,
+  STFT, SH, UNS and nominal), ``fig_5_10_stft_bump.png`` (the STFT estimate on the bump);
+- ``frf.csv``, ``planes.csv`` and ``summary.md`` comparing with the thesis.
+
+Controllers run on the MuJoCo rig (chirp, 1 ms step, the same loop as the full car); the
+linear laws are also drawn from the exact analytic model, as thin lines.
+``J_c`` integrates the sprung *acceleration* response over 1–20 Hz, ``J_rh`` the tyre
+deflection over 1–30 Hz (eqs. 2.10–2.11, DESIGN §7.4), each normalised by the passive IWM
+car computed the same way (rig by rig, analytic by analytic).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from unsprung import qc_inputs
+from unsprung.fileio import ensure_dir, write_bytes, write_text
+from unsprung.kpi import performance_index
+from unsprung.qc_frf import RESPONSES, analytic_response, default_grid, rig_responses
+from unsprung.qc_rig import qc_kpis, simulate_quarter_car
+from unsprung.quarter_car import CONVENTIONAL, IWM, crossovers_hz, resonances_hz
+from unsprung.tables import markdown_table
+
+BAND_COMFORT = (1.0, 20.0)
+BAND_ROAD_HOLDING = (1.0, 30.0)
+UNITS = {"sprung_acc": "1/s²", "sprung_disp": "–", "unsprung_acc": "1/s²", "tyre_defl": "–"}
+TITLES = {
+    "sprung_acc": "A) sprung acceleration",
+    "sprung_disp": "B) sprung displacement",
+    "unsprung_acc": "C) unsprung acceleration",
+    "tyre_defl": "D) tyre deflection",
+}
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A controller variant of the study: label, registry name, parameter overrides."""
+
+    label: str
+    name: str
+    params: tuple = ()
+
+    @property
+    def spec(self):
+        return (self.name, dict(self.params))
+
+
+PASSIVE = Variant("passive (nominal)", "passive")
+GROUPS = {
+    "fig_3_4_semi_active_skyhook": (
+        "Semi-active Skyhook (thesis Fig. 3.4)",
+        [PASSIVE, Variant("2-state", "sa-sh-2state"), Variant("linear α=0.5", "sa-sh-linear"),
+         Variant("ADD", "sa-sh-add"), Variant("mixed SH-ADD", "sa-mixed-sh-add")],
+    ),
+    "fig_3_7_semi_active_groundhook": (
+        "Semi-active Groundhook (thesis Fig. 3.7)",
+        [PASSIVE, Variant("2-state", "sa-gh-2state"), Variant("linear α=0.5", "sa-gh-linear"),
+         Variant("ADD", "sa-gh-add")],
+    ),
+    "fig_3_10_semi_active_hybrid": (
+        "Semi-active hybrid (thesis Fig. 3.10)",
+        [PASSIVE] + [Variant(f"α={a}", "sa-hybrid", (("alpha", a),)) for a in (0.2, 0.5, 0.8)],
+    ),
+    "fig_3_12_lqr": ("LQR (thesis Fig. 3.12, here to road displacement)",
+                     [PASSIVE, Variant("LQR", "lqr")]),
+    "fig_3_13_active": (
+        "Active laws (thesis Fig. 3.13)",
+        [PASSIVE, Variant("SH", "sh"), Variant("GH", "gh"), Variant("hybrid α=0.5", "hybrid"),
+         Variant("UNS", "uns")],
+    ),
+    "fig_5_2_frs": ("FRS mixed model (thesis Fig. 5.2)",
+                    [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"), Variant("FRS", "frs")]),
+    "fig_5_4_stft": ("STFT mixed model (thesis Fig. 5.4)",
+                     [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"),
+                      Variant("STFT", "stft")]),
+}  # fmt: skip
+PLANES = {
+    "plane_3_5_semi_active_skyhook": "fig_3_4_semi_active_skyhook",
+    "plane_3_8_semi_active_groundhook": "fig_3_7_semi_active_groundhook",
+    "plane_3_11_semi_active_hybrid": "fig_3_10_semi_active_hybrid",
+    "plane_3_14_active": "fig_3_13_active",
+    "plane_5_3_frs": "fig_5_2_frs",
+    "plane_5_5_stft": "fig_5_4_stft",
+}
+TIME_ROWS = [Variant("FRS", "frs"), Variant("STFT", "stft"), Variant("SH", "sh"),
+             Variant("UNS", "uns"), Variant("Nominal", "passive")]  # fmt: skip
+TIME_KEYS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz_n", "e_c")
+#: Thesis Tables 5.1 and 5.2 (σ_Fz printed in N), rows FRS, STFT, SH, UNS, Nominal.
+THESIS_TABLES = {
+    "bump": {
+        "FRS": (3.279, 1.096, 0.1196, 281.672, 1004.356),
+        "STFT": (3.189, 1.120, 0.1157, 236.623, 909.037),
+        "SH": (3.134, 1.118, 0.1158, 236.555, 908.528),
+        "UNS": (3.554, 1.242, 0.1227, 342.081, 592.429),
+        "Nominal": (3.621, 1.349, 0.1248, 309.246, None),
+    },
+    "random": {
+        "FRS": (9.846, 7.794, 0.0362, 7278.115, 5987.959),
+        "STFT": (9.488, 9.092, 0.0414, 6055.839, 3970.640),
+        "SH": (9.648, 9.436, 0.0391, 4814.503, 4122.941),
+        "UNS": (7.520, 8.291, 0.0393, 7745.674, 2437.192),
+        "Nominal": (9.778, 9.490, 0.0423, 4818.313, None),
+    },
+}
+
+
+def _all_variants() -> list[Variant]:
+    seen: dict[Variant, None] = {}
+    for _, variants in GROUPS.values():
+        for v in variants:
+            seen.setdefault(v)
+    return list(seen)
+
+
+def performance(f_hz: np.ndarray, resp: dict, nominal: dict) -> tuple[float, float]:
+    """``(J_c, J_rh)`` of a response set against the nominal one."""
+    j_c = performance_index(f_hz, resp["sprung_acc"], nominal["sprung_acc"], BAND_COMFORT)
+    j_rh = performance_index(f_hz, resp["tyre_defl"], nominal["tyre_defl"], BAND_ROAD_HOLDING)
+    return j_c, j_rh
+
+
+def passive_sweep(f_hz: np.ndarray, n: int = 40) -> np.ndarray:
+    """``(c_s, J_c, J_rh)`` rows of the analytic passive IWM car, c_s 100–10 000 N·s/m."""
+    nominal = analytic_response("passive", f_hz, IWM)
+    rows = []
+    for c_s in np.geomspace(100.0, 10_000.0, n):
+        rows.append(
+            (
+                c_s,
+                *performance(f_hz, analytic_response("passive", f_hz, IWM.with_(c_s=c_s)), nominal),
+            )
+        )
+    return np.array(rows)
+
+
+# --- plotting ----------------------------------------------------------------------------
+
+
+def _figure_bytes(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_four_panel(title, f_hz, curves, analytic=None, crossovers=None) -> bytes:
+    """Four log-frequency panels; ``curves`` and ``analytic`` are ``[(label, responses)]``."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    for ax, key in zip(axes.ravel(), RESPONSES, strict=True):
+        for i, (label, resp) in enumerate(curves):
+            ax.plot(f_hz, resp[key], lw=1.6, color=f"C{i}", label=label)
+        for i, (_, resp) in enumerate(analytic or []):
+            if resp is not None:
+                ax.plot(f_hz, resp[key], lw=0.8, ls="--", color=f"C{i}")
+        for fc in crossovers or ():
+            ax.axvline(fc, color="0.6", lw=0.6, ls=":")
+        ax.set_xscale("log")
+        ax.set_title(TITLES[key], fontsize=10)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(f"|H| [{UNITS[key]}]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle(title + " — solid: MuJoCo rig, dashed: analytic", fontsize=11)
+    return _figure_bytes(fig)
+
+
+def plot_plane(title, sweep, points) -> bytes:
+    """Performance plane J_rh over J_c with the passive sweep and labelled points."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    ax.plot(sweep[:, 1], sweep[:, 2], color="0.5", lw=1, label="passive c_s 100–10 000 N·s/m")
+    for i, (label, j_c, j_rh) in enumerate(points):
+        ax.plot(j_c, j_rh, "o", color=f"C{i}", label=f"{label} ({j_c:.2f}, {j_rh:.2f})")
+    ax.axhline(1, color="0.8", lw=0.6)
+    ax.axvline(1, color="0.8", lw=0.6)
+    ax.set_xlabel("J_c (sprung acceleration, 1–20 Hz)")
+    ax.set_ylabel("J_rh (tyre deflection, 1–30 Hz)")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7)
+    ax.grid(True, alpha=0.3)
+    return _figure_bytes(fig)
+
+
+def plot_stft_estimate(t, f_est, crossovers) -> bytes:
+    """The STFT's estimated frequency over the bump (thesis Fig. 5.10)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    ax.plot(t, f_est, lw=1.2, label="STFT estimate")
+    for fc in crossovers:
+        ax.axhline(fc, color="0.5", lw=0.8, ls="--")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("estimated frequency [Hz]")
+    ax.set_title("STFT estimate on the 60 mm bump (dashed: crossovers f1, f2, f3)")
+    ax.grid(True, alpha=0.3)
+    return _figure_bytes(fig)
+
+
+# --- tables ------------------------------------------------------------------------------
+
+
+def _csv_text(header, rows) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for r in rows:
+        w.writerow(["" if v is None else (f"{v:.6g}" if isinstance(v, float) else v) for v in r])
+    return buf.getvalue()
+
+
+def ordering_agreement(ours: dict, theirs: dict) -> tuple[int, int]:
+    """How many pairwise orderings (row a below row b) of each KPI column we reproduce."""
+    labels = list(theirs)
+    agree = total = 0
+    for j in range(len(TIME_KEYS)):
+        for a in range(len(labels)):
+            for b in range(a + 1, len(labels)):
+                ta, tb = theirs[labels[a]][j], theirs[labels[b]][j]
+                oa, ob = ours[labels[a]][j], ours[labels[b]][j]
+                if None in (ta, tb, oa, ob) or ta == tb:
+                    continue
+                total += 1
+                agree += (ta < tb) == (oa < ob)
+    return agree, total
+
+
+def time_domain_tables(progress=print):
+    """Run the bump and random road for the Table 5.1/5.2 rows; returns tables and traces."""
+    tables, traces = {}, {}
+    static = (IWM.m_s + IWM.m_u) * 9.81
+    for key, make in (("bump", qc_inputs.bump), ("random", qc_inputs.random_road)):
+        road = make()
+        progress(f"qc study: {key} road, {len(TIME_ROWS)} controllers, {road.duration_s:.0f} s")
+        trace, _ = simulate_quarter_car([v.spec for v in TIME_ROWS], road)
+        rows = qc_kpis(trace, road, static)
+        tables[key] = {
+            v.label: tuple(
+                None if (k == "e_c" and v.name == "passive") else r[k] for k in TIME_KEYS
+            )
+            for v, r in zip(TIME_ROWS, rows, strict=True)
+        }
+        traces[key] = (road, trace)
+    return tables, traces
+
+
+# --- the study ---------------------------------------------------------------------------
+
+
+def _frf_rows(f_hz, labelled):
+    for label, resp in labelled:
+        for i, f in enumerate(f_hz):
+            yield (label, float(f), *(float(resp[k][i]) for k in RESPONSES))
+
+
+def run_study(out: str | Path, progress=print) -> dict:
+    """Rebuild the quarter-car study into ``out``; returns the figures of the summary."""
+    t_start = time.perf_counter()
+    out = ensure_dir(out)
+    f_hz = default_grid()
+    variants = _all_variants()
+    progress(f"qc study: chirp 0.1–30 Hz over 100 s, {len(variants)} controllers on the MuJoCo rig")
+    _, responses, _ = rig_responses([v.spec for v in variants], IWM, f_hz=f_hz)
+    rig = dict(zip(variants, responses, strict=True))
+    analytic = {}
+    for v in variants:
+        try:
+            analytic[v] = analytic_response(v.name, f_hz, IWM, **dict(v.params))
+        except Exception:  # switching laws have no analytic form
+            analytic[v] = None
+    crossovers = crossovers_hz(IWM)
+    conv = analytic_response("passive", f_hz, CONVENTIONAL)
+    iwm = analytic[PASSIVE]
+    write_bytes(out / "fig_2_2_iwm_vs_conventional.png", plot_four_panel(
+        "Effect of IWM design (thesis Fig. 2.2)", f_hz,
+        [("conventional (Table 2.1)", conv), ("IWM (Table 3.1)", iwm)]))  # fmt: skip
+    frf_rows = list(_frf_rows(f_hz, [("conventional passive, analytic", conv)]))
+    for stem, (title, group) in GROUPS.items():
+        curves = [(v.label, rig[v]) for v in group]
+        write_bytes(out / f"{stem}.png", plot_four_panel(
+            title, f_hz, curves, [(v.label, analytic[v]) for v in group]))  # fmt: skip
+    for v in variants:
+        frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], rig", rig[v])]))
+        if analytic[v] is not None:
+            frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], analytic", analytic[v])]))
+    sh, uns = Variant("SH", "sh"), Variant("UNS", "uns")
+    write_bytes(out / "fig_4_1_sh_vs_uns.png", plot_four_panel(
+        "Active SH vs UNS with the crossovers f1, f2, f3 (thesis Fig. 4.1)", f_hz,
+        [("SH", rig[sh]), ("UNS", rig[uns])], [("SH", analytic[sh]), ("UNS", analytic[uns])],
+        crossovers))  # fmt: skip
+    write_text(out / "frf.csv", _csv_text(["curve", "f_hz", *RESPONSES], frf_rows))
+
+    sweep = passive_sweep(f_hz)
+    j_conv = performance(f_hz, conv, iwm)
+    j_points = {v: performance(f_hz, rig[v], rig[PASSIVE]) for v in variants}
+    base = [("conventional (analytic)", *j_conv)]
+    for c_s in (800.0, 2000.0):
+        resp = analytic_response("passive", f_hz, IWM.with_(c_s=c_s))
+        base.append((f"passive c_s={c_s:g} (analytic)", *performance(f_hz, resp, iwm)))
+    write_bytes(out / "plane_2_3_iwm_vs_conventional.png", plot_plane(
+        "IWM vs conventional (thesis Fig. 2.3)", sweep,
+        [("nominal IWM", 1.0, 1.0)] + base))  # fmt: skip
+    for stem, group_key in PLANES.items():
+        title, group = GROUPS[group_key]
+        pts = [(v.label, *j_points[v]) for v in group] + base[1:]
+        write_bytes(
+            out / f"{stem}.png", plot_plane(title.replace("Fig.", "plane of Fig."), sweep, pts)
+        )
+    plane_rows = [("passive sweep (analytic)", c, jc, jr) for c, jc, jr in sweep]
+    plane_rows += [(label, None, jc, jr) for label, jc, jr in base]
+    plane_rows += [(f"{v.label} [{v.name}] (rig)", None, *j_points[v]) for v in variants]
+    write_text(out / "planes.csv", _csv_text(["point", "c_s", "J_c", "J_rh"], plane_rows))
+
+    tables, traces = time_domain_tables(progress)
+    header = ["model", "a_peak", "VDV_v", "VDV_ms", "sigma_Fz_N", "e_c"]
+    for key, stem in (("bump", "table_5_1_bump"), ("random", "table_5_2_random")):
+        write_text(
+            out / f"{stem}.csv", _csv_text(header, [(k, *v) for k, v in tables[key].items()])
+        )
+    road, trace = traces["bump"]
+    i_stft = [v.name for v in TIME_ROWS].index("stft")
+    write_bytes(
+        out / "fig_5_10_stft_bump.png",
+        plot_stft_estimate(trace.t, trace.f_est[:, i_stft], crossovers),
+    )
+    elapsed = time.perf_counter() - t_start
+    summary = {
+        "crossovers_hz": crossovers,
+        "resonances_hz": {"iwm": resonances_hz(IWM), "conventional": resonances_hz(CONVENTIONAL)},
+        "j_points": {f"{v.label} [{v.name}]": j_points[v] for v in variants},
+        "j_conventional": j_conv,
+        "tables": tables,
+        "agreement": {k: ordering_agreement(tables[k], THESIS_TABLES[k]) for k in tables},
+        "stft_bump_max_hz": float(np.nanmax(trace.f_est[:, i_stft])),
+        "wall_time_s": elapsed,
+    }
+    write_text(out / "summary.md", render_summary(summary))
+    progress(f"qc study: wrote {out} in {elapsed:.1f} s")
+    return summary
+
+
+def render_summary(s: dict) -> str:
+    """The markdown summary of :func:`run_study`."""
+    f1, f2, f3 = s["crossovers_hz"]
+    lines = [
+        "# Quarter-car study",
+        "",
+        "IWM quarter car of thesis Tables 3.1/3.2 (m_s 480 kg, m_u 100 kg, k_s 30 kN/m,",
+        "c_s 1200 N·s/m, k_t 300 kN/m, c_t 0, c_a 800 N·s/m); controllers on the MuJoCo rig",
+        "at a 1 ms step (their force lags the state by half a step on average).",
+        "",
+        f"- SH/UNS crossovers: f1 = {f1:.3f} Hz, f2 = {f2:.3f} Hz, f3 = {f3:.3f} Hz "
+        "(thesis reads 1.752, 8.707, 9.593 off its FFT plots).",
+        "- Resonances (eq. 3.1): IWM {:.2f} / {:.2f} Hz, conventional {:.2f} / {:.2f} Hz.".format(
+            *s["resonances_hz"]["iwm"], *s["resonances_hz"]["conventional"]
+        ),
+        f"- Conventional car against the nominal IWM car: J_c = {s['j_conventional'][0]:.3f},"
+        f" J_rh = {s['j_conventional'][1]:.3f}.",
+        "",
+        "## Normalised performance",
+        "",
+        "J_c: sprung acceleration over 1–20 Hz; J_rh: tyre deflection over 1–30 Hz; both",
+        "normalised by the passive IWM car on the same rig.",
+        "",
+        markdown_table(
+            ["controller", "J_c", "J_rh"], [(k, *v) for k, v in s["j_points"].items()], ".3f"
+        ),
+        "",
+    ]
+    for key, title in (("bump", "Table 5.1: 60 mm bump"), ("random", "Table 5.2: random road")):
+        agree, total = s["agreement"][key]
+        rows = []
+        for label, ours in s["tables"][key].items():
+            rows.append((label, *ours))
+            rows.append((f"{label} (thesis)", *THESIS_TABLES[key][label]))
+        lines += [
+            f"## {title}",
+            "",
+            "σ_Fz is the standard deviation of the tyre load in N, as the thesis's quarter-car",
+            "tables print it.",
+            "",
+            markdown_table(
+                ["model", "a_peak m/s²", "VDV_v", "VDV_ms", "σ_Fz N", "e_c N"], rows, ".4g"
+            ),
+            "",
+            f"Pairwise orderings within each KPI column reproduced: **{agree} of {total}**.",
+            "",
+        ]
+    lines += [
+        f"The STFT estimate on the bump peaks at {s['stft_bump_max_hz']:.2f} Hz (thesis Fig. 5.10:",
+        "a small peak, otherwise 0 Hz).",
+        "",
+        f"Wall time: {s['wall_time_s']:.1f} s.",
+        "",
+    ]
+    return "\n".join(lines)
