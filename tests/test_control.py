@@ -107,10 +107,27 @@ def test_frs_fraction_matches_eq_4_11(ratio):
 
 
 def test_band_logic_of_design_7_2():
-    f1, f2, f3 = 1.75, 8.72, 9.57
     f = np.array([0.0, 1.0, 1.75, 1.8, 5.0, 8.72, 9.0, 9.57, 9.6, 20.0])
-    sh = laws.band_selects_skyhook(f, f1, f2, f3)
+    sh = laws.band_selects_skyhook(f, np.array([1.75, 8.72, 9.57]))
     assert sh.tolist() == [True, True, True, False, False, True, True, True, False, False]
+    # a corner with one crossover (and padding): SH below it, UNS above
+    one = laws.band_selects_skyhook(f, np.array([1.75, np.inf, np.inf]))
+    assert one.tolist() == [True, True, True] + [False] * 7
+
+
+def test_frs_counts_the_selectors_that_read_faster():
+    # at a velocity zero (acceleration peak) every selector reads "faster": 3 → UNS; at a
+    # velocity peak (zero acceleration) none does: 0 → SH; a one-crossover corner: 1 → UNS
+    crossovers = np.array([[1.75, 8.72, 9.57], [1.6, np.inf, np.inf]])
+    w = 2 * np.pi * 5.0
+    at_zero = laws.frs_selects_skyhook(np.zeros((1, 2)), np.full((1, 2), w), crossovers)
+    at_peak = laws.frs_selects_skyhook(np.ones((1, 2)), np.zeros((1, 2)), crossovers)
+    assert at_zero.tolist() == [[False, False]]
+    assert at_peak.tolist() == [[True, True]]
+    # between f2 and f3 (9.2 Hz) at the phase where |z̈/ż| = ω: faster than f1, f2, not f3
+    w = 2 * np.pi * 9.2
+    sel = laws.frs_selects_skyhook(np.ones((1, 1)), np.full((1, 1), w), crossovers[:1])
+    assert sel.tolist() == [[True]]
 
 
 @pytest.mark.parametrize("interpolate", [False, True])
@@ -158,13 +175,15 @@ def test_stft_rejects_bad_settings():
 
 
 def test_mixed_controllers_take_crossovers_from_the_corner():
-    from unsprung.quarter_car import crossovers_hz
+    from unsprung.quarter_car import QuarterCar, crossovers_hz
 
-    ctrl = build_controller("frs", [IWM, IWM.with_(m_u=70.0)])
-    np.testing.assert_allclose(
-        ctrl.f2, [crossovers_hz(IWM)[1], crossovers_hz(IWM.with_(m_u=70))[1]]
-    )
+    # a full-car front corner (Table 2.2 damper): SH and UNS cross only once
+    front = QuarterCar(m_s=429.0, m_u=69.0, k_s=25e3, c_s=2500.0, k_t=300e3, c_t=100.0)
+    assert len(crossovers_hz(front)) == 1
+    ctrl = build_controller("frs", [IWM, front])
+    np.testing.assert_allclose(ctrl.crossovers[0], crossovers_hz(IWM))
+    np.testing.assert_allclose(ctrl.crossovers[1], [crossovers_hz(front)[0], np.inf, np.inf])
     given = build_controller("stft", [IWM], crossovers_hz=(1.0, 5.0, 6.0))
-    assert given.f1[0] == 1.0 and given.f3[0] == 6.0
+    assert given.crossovers[0].tolist() == [1.0, 5.0, 6.0]
     with pytest.raises(ValueError, match="increasing"):
         build_controller("frs", [IWM], crossovers_hz=(5.0, 1.0, 6.0))

@@ -366,7 +366,7 @@ def run_study(out: str | Path, progress=print) -> dict:
 
 def render_summary(s: dict) -> str:
     """The markdown summary of :func:`run_study`."""
-    f1, f2, f3 = s["crossovers_hz"]
+    f1, f2, f3 = s["crossovers_hz"]  # the IWM quarter car has three
     lines = [
         "# Quarter-car study",
         "",

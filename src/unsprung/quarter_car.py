@@ -205,17 +205,20 @@ def sprung_acc_response(qc: QuarterCar, f_hz: np.ndarray, g_s: float, g_u: float
 
 def crossovers_hz(
     qc: QuarterCar, f_range_hz: tuple[float, float] = (0.2, 40.0), n_grid: int = 4000
-) -> tuple[float, float, float]:
+) -> tuple[float, ...]:
     """Frequencies where the active SH and UNS sprung-acceleration responses cross, Hz.
 
-    The thesis's mixed controllers switch SH ↔ UNS at these (eq. 4.4; DESIGN §2 gives
-    1.751, 8.717, 9.570 Hz for the IWM quarter car of Table 3.2). Found as sign changes of
-    ``|H_SH| − |H_UNS|`` on a log grid, each refined with Brent's method to 1e-9 Hz.
+    The thesis's mixed controllers switch SH ↔ UNS at these (eq. 4.4). The IWM quarter car
+    of Table 3.2 has three (DESIGN §2: 1.751, 8.717, 9.570 Hz); a corner with more passive
+    damping may have only one (with Table 2.2's dampers the full car's corners cross once,
+    near 1.6–2.2 Hz, UNS being better everywhere above). Below the first crossover SH is
+    always the better law. Found as sign changes of ``|H_SH| − |H_UNS|`` on a log grid,
+    each refined with Brent's method to 1e-9 Hz.
 
     Raises
     ------
     ValueError
-        If the responses do not cross exactly three times in ``f_range_hz``.
+        If the responses do not cross in ``f_range_hz``.
     """
 
     def gap(f):
@@ -230,9 +233,6 @@ def crossovers_hz(
     idx = np.flatnonzero(np.sign(g[:-1]) != np.sign(g[1:]))
     roots = [optimize.brentq(lambda f: float(gap(np.array(f))), grid[i], grid[i + 1], xtol=1e-9)
              for i in idx]  # fmt: skip
-    if len(roots) != 3:
-        raise ValueError(
-            f"SH and UNS responses cross {len(roots)} times in {f_range_hz} Hz, expected 3"
-            f" (crossings at {', '.join(f'{r:.3f}' for r in roots) or 'none'} Hz)"
-        )
+    if not roots:
+        raise ValueError(f"SH and UNS responses do not cross in {f_range_hz} Hz")
     return tuple(roots)

@@ -42,7 +42,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     qc = sub.add_parser("qc", help="quarter-car study: crossovers, frequency responses, study")
     qsub = qc.add_subparsers(dest="qc_command", metavar="QC_COMMAND", required=True)
 
-    p = qsub.add_parser("crossovers", help="SH/UNS crossover frequencies f1 < f2 < f3")
+    p = qsub.add_parser("crossovers", help="SH/UNS crossover frequencies f1 < f2 < …")
     _add_params(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_crossovers)
@@ -65,14 +65,15 @@ def run_crossovers(args: argparse.Namespace) -> int:
 
     qc = _quarter_car(args)
     try:
-        f1, f2, f3 = crossovers_hz(qc)
+        found = crossovers_hz(qc)
     except ValueError as exc:
         raise InputError(str(exc)) from None
     if args.json:
-        print(json.dumps({"f1_hz": f1, "f2_hz": f2, "f3_hz": f3}))
+        print(json.dumps({f"f{i}_hz": f for i, f in enumerate(found, 1)}))
     else:
-        print(f"SH/UNS crossovers: f1 = {f1:.4f} Hz, f2 = {f2:.4f} Hz, f3 = {f3:.4f} Hz")
-        print("mixed laws use SH for f <= f1 and f2 <= f <= f3, UNS otherwise")
+        text = ", ".join(f"f{i} = {f:.4f} Hz" for i, f in enumerate(found, 1))
+        print(f"SH/UNS crossovers: {text}")
+        print("mixed laws use SH where an even number of crossovers lie below the frequency")
     return 0
 
 

@@ -198,15 +198,23 @@ class SAMixedSkyhookADD(SemiActive):
         return laws.sa_mixed_sh_add(s.zs_dot, s.zs_ddot, s.stroke_dot, self.c_a, omega)
 
 
-def corner_crossovers(corners: Sequence[QuarterCar], given: Sequence[float] | None):
-    """``(f1, f2, f3)`` arrays of shape (n_corner,), Hz: given, or from each corner's model."""
+def corner_crossovers(corners: Sequence[QuarterCar], given: Sequence[float] | None) -> np.ndarray:
+    """SH/UNS crossovers per corner, Hz, shape (n_corner, k) padded with +inf.
+
+    ``given`` (increasing positive values) applies to every corner; otherwise each corner's
+    own are computed from its quarter car.
+    """
     if given is not None:
         f = np.asarray(given, dtype=float)
-        if f.shape != (3,) or not (0 < f[0] < f[1] < f[2]):
-            raise ValueError(f"crossovers must be three increasing positive Hz values, got {given}")
-        return tuple(np.full(len(corners), fi) for fi in f)
-    table = np.array([crossovers_hz(c) for c in corners])
-    return table[:, 0], table[:, 1], table[:, 2]
+        if f.ndim != 1 or f.size == 0 or np.any(f <= 0) or np.any(np.diff(f) <= 0):
+            raise ValueError(f"crossovers must be increasing positive Hz values, got {given}")
+        return np.tile(f, (len(corners), 1))
+    per_corner = [crossovers_hz(c) for c in corners]
+    k = max(len(f) for f in per_corner)
+    table = np.full((len(corners), k), np.inf)
+    for i, f in enumerate(per_corner):
+        table[i, : len(f)] = f
+    return table
 
 
 class MixedSkyhookUNS(Controller):
@@ -216,7 +224,7 @@ class MixedSkyhookUNS(Controller):
 
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
-        self.f1, self.f2, self.f3 = corner_crossovers(corners, params.get("crossovers_hz"))
+        self.crossovers = corner_crossovers(corners, params.get("crossovers_hz"))
 
     def force(self, s):
         use_sh = self.select_skyhook(s)
@@ -233,7 +241,7 @@ class FRSMixed(MixedSkyhookUNS):
     name = "frs"
 
     def select_skyhook(self, s):
-        return laws.frs_selects_skyhook(s.zs_dot, s.zs_ddot, self.f1, self.f2, self.f3)
+        return laws.frs_selects_skyhook(s.zs_dot, s.zs_ddot, self.crossovers)
 
 
 class STFTMixed(MixedSkyhookUNS):
@@ -269,4 +277,4 @@ class STFTMixed(MixedSkyhookUNS):
         if self._calls % self.every == 0:
             self.f_est[...] = self.estimator.push(s.zs_ddot)
         self._calls += 1
-        return laws.band_selects_skyhook(self.f_est, self.f1, self.f2, self.f3)
+        return laws.band_selects_skyhook(self.f_est, self.crossovers)

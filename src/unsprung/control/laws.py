@@ -152,21 +152,36 @@ def sa_mixed_sh_add(zs_dot, zs_ddot, stroke_dot, c_a, alpha) -> np.ndarray:
 
 
 # --- mixed SH/UNS band logic (thesis §4.3 as DESIGN §7.2 reads it) -------------------------
+#
+# SH is the better law below the first crossover and the two alternate at each crossover
+# after it, so SH is selected where an even number of crossovers lie below the frequency.
+# For three crossovers that is eq. 4.5: SH for f ≤ f1 and f2 ≤ f ≤ f3, UNS for f1 < f < f2
+# and f > f3 (odd crossovers are passed strictly, even ones inclusively). ``crossovers``
+# has shape (n_corner, k), padded with +inf where a corner has fewer than k.
 
 
-def band_selects_skyhook(f_hz, f1, f2, f3) -> np.ndarray:
-    """Eq. 4.5: SH for ``f ≤ f1`` and ``f2 ≤ f ≤ f3``; UNS for ``f1 < f < f2`` and ``f > f3``."""
-    return (f_hz <= f1) | ((f_hz >= f2) & (f_hz <= f3))
+def band_selects_skyhook(f_hz, crossovers) -> np.ndarray:
+    """SH where an even number of crossovers lie below ``f_hz`` (eq. 4.5 for three)."""
+    crossovers = np.asarray(crossovers, dtype=float)
+    count = np.zeros(np.shape(f_hz), dtype=int)
+    for i in range(crossovers.shape[-1]):
+        fc = crossovers[..., i]
+        count += (f_hz >= fc) if i % 2 else (f_hz > fc)
+    return count % 2 == 0
 
 
-def frs_selects_skyhook(zs_dot, zs_ddot, f1, f2, f3) -> np.ndarray:
-    """The FRS form of eq. 4.5 (eq. 4.16 corrected, DESIGN §7.2).
+def frs_selects_skyhook(zs_dot, zs_ddot, crossovers) -> np.ndarray:
+    """The FRS form of the band logic (eq. 4.16 corrected, DESIGN §7.2).
 
-    SH where the vibration is not faster than f1, or faster than f2 and not faster than f3;
-    frequencies in Hz, turned into rad/s for the selector.
+    SH where the vibration is "faster than" an even number of crossovers — for three: not
+    faster than f1, or faster than f2 and not faster than f3. Frequencies in Hz, turned into
+    rad/s for the selector.
     """
-    two_pi = 2 * np.pi
-    fast1 = faster_than(zs_dot, zs_ddot, two_pi * f1)
-    fast2 = faster_than(zs_dot, zs_ddot, two_pi * f2)
-    fast3 = faster_than(zs_dot, zs_ddot, two_pi * f3)
-    return ~fast1 | (fast2 & ~fast3)
+    crossovers = np.asarray(crossovers, dtype=float)
+    count = np.zeros(np.shape(zs_dot), dtype=int)
+    for i in range(crossovers.shape[-1]):
+        omega = 2 * np.pi * crossovers[..., i]
+        count += faster_than(
+            zs_dot, zs_ddot, np.where(np.isfinite(omega), omega, 0.0)
+        ) & np.isfinite(omega)
+    return count % 2 == 0

@@ -35,7 +35,7 @@ _ALPHA = Param(
     0.5, "-", "weighting between the sky-/groundhook terms (a choice; thesis gives none)"
 )
 _CROSS = Param(
-    None, "Hz", "SH/UNS crossovers (f1, f2, f3); default: from each corner's quarter car"
+    None, "Hz", "SH/UNS crossovers f1 < f2 < ...; default: from each corner's quarter car"
 )
 
 LAWS: dict[str, LawSpec] = {
