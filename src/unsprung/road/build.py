@@ -1,0 +1,290 @@
+"""Naming, building and caching roads.
+
+A road is named the same way everywhere: a bundled name (``roads/NAME.toml``), a path to a
+TOML file, or a path to an OpenCRG ``.crg`` file. :func:`load_road` resolves the name,
+validates the spec, and returns the grid from the cache or generates (and caches) it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from unsprung.errors import InputError
+from unsprung.resources import roads_dir
+from unsprung.road import cache
+from unsprung.road.crg import CrgSurface, read_crg
+from unsprung.road.features import feature_heights
+from unsprung.road.spec import (
+    DEFAULT_DX_M,
+    DEFAULT_DY_M,
+    CrgSource,
+    RoadSpec,
+    read_spec,
+)
+from unsprung.road.surface import Road
+from unsprung.road.synth import cosine_taper, synthesise
+
+
+@dataclass(frozen=True)
+class RoadInfo:
+    """A bundled road: its name, scored length (m), one-line description and file."""
+
+    name: str
+    length_m: float | None
+    description: str
+    path: Path
+
+
+def bundled_names() -> list[str]:
+    """Names of the bundled roads (``roads/*.toml``), sorted."""
+    return sorted(p.stem for p in roads_dir().glob("*.toml"))
+
+
+def list_roads() -> list[RoadInfo]:
+    """The bundled roads, sorted by name (reads their TOML, does not build them)."""
+    out = []
+    for name in bundled_names():
+        spec = read_spec(roads_dir() / f"{name}.toml")
+        out.append(RoadInfo(name, spec.length_m, spec.description, roads_dir() / f"{name}.toml"))
+    return out
+
+
+def resolve_road(spec: str | Path) -> Path:
+    """The file behind a road name: a bundled name, a ``.toml`` path or a ``.crg`` path.
+
+    Raises
+    ------
+    InputError
+        Unknown name (the message lists the bundled roads) or missing file.
+    """
+    text = str(spec)
+    path = Path(spec).expanduser()
+    looks_like_path = (
+        isinstance(spec, Path)
+        or path.suffix.lower() in (".toml", ".crg")
+        or "/" in text
+        or "\\" in text
+    )
+    if looks_like_path:
+        if not path.exists():
+            raise InputError(f"{path}: no such file")
+        if path.is_dir():
+            raise InputError(f"{path}: is a directory, not a road file")
+        if path.suffix.lower() not in (".toml", ".crg"):
+            raise InputError(f"{path}: a road file must end in .toml or .crg")
+        return path
+    bundled = roads_dir() / f"{text}.toml"
+    if bundled.is_file():
+        return bundled
+    raise InputError(
+        f"unknown road {text!r}; bundled roads: {', '.join(bundled_names())}"
+        " (or give a path to a .toml or .crg file)"
+    )
+
+
+def crg_spec(path: Path) -> RoadSpec:
+    """The spec of a bare ``.crg`` file: its whole extent, default lead-in and run-out."""
+    return RoadSpec(
+        name=path.stem,
+        description=f"OpenCRG surface {path.name}",
+        length_m=None,
+        width_m=None,
+        dx_m=DEFAULT_DX_M,
+        dy_m=DEFAULT_DY_M,
+        seed=0,
+        crg=CrgSource(path=path.resolve()),
+        source=path.resolve(),
+    )
+
+
+def load_road(spec: str | Path, *, use_cache: bool = True) -> Road:
+    """Load a road by name, TOML path or CRG path (see :func:`resolve_road`).
+
+    Parameters
+    ----------
+    spec : str or Path
+        ``"gerotek_potholes"``, ``"my_road.toml"`` or ``"scan.crg"``.
+    use_cache : bool
+        Read and write the on-disk cache (``$UNSPRUNG_CACHE_DIR``, default
+        ``~/.cache/unsprung``).
+
+    Raises
+    ------
+    InputError
+        Unknown name, missing or invalid file.
+    """
+    path = resolve_road(spec)
+    if path.suffix.lower() == ".crg":
+        return build_road(crg_spec(path), use_cache=use_cache)
+    return build_road(read_spec(path), use_cache=use_cache)
+
+
+# --------------------------------------------------------------------------- layout
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Grid indices of a road's sections (columns) and its grid."""
+
+    dx: float
+    dy: float
+    nx: int
+    ny: int
+    j_lead: int  # last column of the flat lead-in
+    j_start: int  # first column of the scored section
+    j_end: int  # last column of the scored section
+    j_run: int  # first column of the flat run-out
+
+    @property
+    def x(self) -> np.ndarray:
+        return np.arange(self.nx) * self.dx
+
+    @property
+    def y(self) -> np.ndarray:
+        return (np.arange(self.ny) - (self.ny - 1) / 2.0) * self.dy
+
+
+def layout(spec: RoadSpec, length_m: float, width_m: float, dx: float, dy: float) -> Layout:
+    """Lay out lead-in, taper, scored section, taper and run-out on the grid."""
+    n_lead = int(round(spec.lead_in_m / dx))
+    n_taper = int(round(spec.taper_m / dx))
+    n_scored = int(round(length_m / dx))
+    n_run = int(round(spec.run_out_m / dx))
+    j_start = n_lead + n_taper
+    j_end = j_start + n_scored
+    j_run = j_end + n_taper
+    return Layout(
+        dx=dx,
+        dy=dy,
+        nx=j_run + n_run + 1,
+        ny=int(round(width_m / dy)) + 1,
+        j_lead=n_lead,
+        j_start=j_start,
+        j_end=j_end,
+        j_run=j_run,
+    )
+
+
+# --------------------------------------------------------------------------- generation
+
+
+def _random_layer(spec: RoadSpec, lay: Layout) -> np.ndarray:
+    """The random layer over lead-in end … run-out start, faded in and out by tapers."""
+    rough = spec.roughness
+    n = lay.j_run - lay.j_lead + 1
+    seed = np.random.SeedSequence([spec.seed, 0])
+    field = synthesise(n, lay.ny, lay.dx, lay.dy, rough.A_m3, rough.n, rough.band_cpm, seed)
+    x = lay.x[lay.j_lead : lay.j_run + 1]
+    taper = spec.taper_m
+    fade = cosine_taper(x - x[0], taper) * cosine_taper(x[-1] - x, taper)
+    return field * fade[None, :]
+
+
+def _crg_layer(surf: CrgSurface, lay: Layout) -> np.ndarray:
+    """The CRG surface on the scored section, blended from and to flat level ground.
+
+    The lead-in is level at the mean height of the first cross section; over the taper the
+    height moves from that level to the first cross section (raised cosine, point by point
+    across the road). The run-out mirrors this with the last cross section.
+    """
+    z = np.zeros((lay.ny, lay.nx))
+    first, last = surf.z[:, 0], surf.z[:, -1]
+    level_a, level_b = float(first.mean()), float(last.mean())
+    z[:, lay.j_start : lay.j_end + 1] = surf.z
+    z[:, : lay.j_lead + 1] = level_a
+    z[:, lay.j_run :] = level_b
+    x = lay.x
+    cols_in = slice(lay.j_lead, lay.j_start)
+    w = cosine_taper(x[cols_in] - x[lay.j_lead], x[lay.j_start] - x[lay.j_lead])
+    z[:, cols_in] = level_a + w[None, :] * (first[:, None] - level_a)
+    cols_out = slice(lay.j_end + 1, lay.j_run + 1)
+    w = cosine_taper(x[lay.j_run] - x[cols_out], x[lay.j_run] - x[lay.j_end])
+    z[:, cols_out] = level_b + w[None, :] * (last[:, None] - level_b)
+    return z
+
+
+def generate_heights(spec: RoadSpec, lay: Layout, surf: CrgSurface | None) -> np.ndarray:
+    """The height grid (ny, nx) of ``spec`` on ``lay``, m: random layer + features + CRG."""
+    z = np.zeros((lay.ny, lay.nx))
+    if spec.roughness is not None:
+        z[:, lay.j_lead : lay.j_run + 1] += _random_layer(spec, lay)
+    if spec.features:
+        s = lay.x[lay.j_start : lay.j_end + 1] - lay.x[lay.j_start]
+        z[:, lay.j_start : lay.j_end + 1] += feature_heights(s, lay.y, spec.features)
+    if surf is not None:
+        z += _crg_layer(surf, lay)
+    return z
+
+
+def _file_sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _road_from_crg_meta(spec: RoadSpec, surf: CrgSurface) -> Road:
+    """A road written by :func:`write_crg`, restored with its own layout."""
+    meta = surf.meta
+    x = np.arange(surf.u.size) * surf.du
+    return Road(
+        name=str(meta.get("name", spec.name)),
+        description=str(meta.get("description", spec.description)),
+        x=x,
+        y=(np.arange(surf.v.size) - (surf.v.size - 1) / 2.0) * surf.dv,
+        z=surf.z,
+        lead_in_m=float(meta.get("lead_in_m", 0.0)),
+        scored_start_m=float(meta.get("scored_start_m", 0.0)),
+        scored_end_m=float(meta.get("scored_end_m", x[-1])),
+        A_spec=meta.get("A_spec"),
+        n_spec=meta.get("n_spec"),
+        band_cpm=meta.get("band_cpm"),
+        iso8608_class=meta.get("iso8608_class"),
+        features=meta.get("features") or [],
+        source=surf.path,
+        key=cache.digest("crg-file", _file_sha256(surf.path)),
+    )
+
+
+def build_road(spec: RoadSpec, *, use_cache: bool = True) -> Road:
+    """Build (or fetch from the cache) the road described by ``spec``."""
+    surf = None
+    normalised = spec.normalised()
+    if spec.crg is not None:
+        c = spec.crg
+        where = str(spec.source) if spec.source and spec.source != c.path else None
+        surf = read_crg(c.path, c.u_window_m, c.v_window_m, spec.dx_m, spec.dy_m, where)
+        if surf.meta is not None and spec.source == c.path:
+            return _road_from_crg_meta(spec, surf)
+        normalised["crg"]["path"] = _file_sha256(c.path)
+        length, width, dx, dy = surf.u[-1] - surf.u[0], surf.v[-1] - surf.v[0], surf.du, surf.dv
+    else:
+        length, width, dx, dy = spec.length_m, spec.width_m, spec.dx_m, spec.dy_m
+    lay = layout(spec, length, width, dx, dy)
+    key = cache.digest("grid", normalised)
+    z = cache.load(key, (lay.ny, lay.nx)) if use_cache else None
+    from_cache = z is not None
+    if z is None:
+        z = generate_heights(spec, lay, surf)
+        if use_cache:
+            cache.store(key, z)
+    rough = spec.roughness
+    return Road(
+        name=spec.name,
+        description=spec.description,
+        x=lay.x,
+        y=lay.y,
+        z=z,
+        lead_in_m=lay.j_lead * dx,
+        scored_start_m=lay.j_start * dx,
+        scored_end_m=lay.j_end * dx,
+        A_spec=rough.A_m3 if rough else None,
+        n_spec=rough.n if rough else None,
+        band_cpm=rough.band_cpm if rough else None,
+        iso8608_class=rough.iso_class if rough else None,
+        features=list(spec.features),
+        source=spec.source,
+        key=key if use_cache else None,
+        from_cache=from_cache,
+    )

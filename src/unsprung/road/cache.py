@@ -1,0 +1,79 @@
+"""Content-addressed on-disk cache of road grids and tyre envelopes.
+
+An entry's name is a hash of what determines it — the normalised road spec (or the bytes of
+a CRG file), the arrays' role and :data:`CODE_VERSION` — so a changed road or a changed
+generator never meets a stale entry; there is nothing to invalidate. Entries are ``.npz``
+files written atomically (:func:`unsprung.fileio.atomic_write`) and carry a SHA-256 of their
+array, so a truncated or corrupted file is detected, regenerated and overwritten. A cache
+that cannot be written (read-only, full) is skipped: the cache only ever saves time.
+
+The directory is ``$UNSPRUNG_CACHE_DIR`` or ``~/.cache/unsprung``, entries under ``roads/``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from unsprung.errors import InputError
+from unsprung.fileio import atomic_write, ensure_dir
+
+#: Bump when a change to synthesis, features, CRG import or envelope changes their output.
+CODE_VERSION = "road-1"
+ENV_VAR = "UNSPRUNG_CACHE_DIR"
+
+
+def cache_dir() -> Path:
+    """The cache directory for roads (not created)."""
+    root = os.environ.get(ENV_VAR) or os.path.join(os.path.expanduser("~"), ".cache", "unsprung")
+    return Path(root) / "roads"
+
+
+def digest(*parts: object) -> str:
+    """A 32-hex-digit SHA-256 of JSON-serialised parts (bytes are hashed as they are)."""
+    h = hashlib.sha256(CODE_VERSION.encode())
+    for part in parts:
+        h.update(b"\x00")
+        h.update(part if isinstance(part, bytes) else json.dumps(part, sort_keys=True).encode())
+    return h.hexdigest()[:32]
+
+
+def _array_digest(a: np.ndarray) -> str:
+    return hashlib.sha256(np.ascontiguousarray(a).tobytes()).hexdigest()
+
+
+def load(key: str, shape: tuple[int, ...]) -> np.ndarray | None:
+    """The cached array ``key`` if present, intact and of ``shape``; else ``None``."""
+    path = cache_dir() / f"{key}.npz"
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            array = data["array"]
+            stored = str(data["sha256"])
+    except Exception:  # missing, truncated, not a zip, wrong members: regenerate
+        return None
+    if array.shape != tuple(shape) or array.dtype != np.float64:
+        return None
+    if _array_digest(array) != stored:
+        return None
+    return array
+
+
+def store(key: str, array: np.ndarray) -> bool:
+    """Write ``array`` under ``key`` atomically; returns whether it was written."""
+    array = np.ascontiguousarray(array, dtype=np.float64)
+    try:
+        directory = ensure_dir(cache_dir())
+        with atomic_write(directory / f"{key}.npz", "wb") as fh:
+            np.savez(fh, array=array, sha256=np.array(_array_digest(array)))
+    except (OSError, InputError):
+        return False
+    return True
+
+
+def path_of(key: str) -> Path:
+    """Where the entry ``key`` lives (it may not exist)."""
+    return cache_dir() / f"{key}.npz"

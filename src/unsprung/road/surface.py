@@ -1,0 +1,315 @@
+"""The :class:`Road`: a height grid over a straight test road and what can be read off it.
+
+Layout along x (m), from 0: a flat, level lead-in (``0 … lead_in_m``), a transition of
+``taper_m`` over which random layers fade in (or a CRG surface is blended in), the scored
+section (``scored_start_m … scored_end_m``, the road proper), the mirror-image transition,
+and a flat run-out to ``length_m``. Across, ``y`` is centred on the road's centre line, left
+positive. ``z[i, j]`` is the height at ``(x[j], y[i])``: row index along y, column index
+along x, row 0 at y = −width/2 — the data layout of a MuJoCo heightfield.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from unsprung.road import cache
+from unsprung.road import envelope as _envelope
+from unsprung.road.spectrum import (
+    FIT_BAND_CPM,
+    band_means,
+    fit_power_law,
+    track_coherence,
+    track_psd,
+)
+
+#: Lateral positions of the left, centre and right tracks of the CSV export, m (track 1.6 m).
+TRACKS_Y_M = {"left": 0.8, "center": 0.0, "right": -0.8}
+#: Track of the bundled car, m: the separation of the coherence the CLI reports.
+TRACK_WIDTH_M = 1.6
+#: Bands (cycles/m) in which ``roads show`` reports the left/right coherence.
+COHERENCE_BANDS_CPM = (0.1, 0.3, 1.0, 3.0, 10.0)
+EXPORT_FORMATS = ("csv", "npz", "stl", "obj", "ply", "glb", "crg")
+
+
+class Road:
+    """Heights of a road on a regular grid, with its layout and the spec it came from.
+
+    Parameters
+    ----------
+    name, description : str
+        Name (the bundled file's stem, or the file's) and a one-line description.
+    x : ndarray, shape (nx,)
+        Grid along the road, m, starting at 0, uniform.
+    y : ndarray, shape (ny,)
+        Lateral grid, m, centred on 0, uniform, left positive.
+    z : ndarray, shape (ny, nx)
+        Heights, m.
+    lead_in_m, scored_start_m, scored_end_m : float
+        End of the flat lead-in and the x range of the scored section, m.
+    A_spec, n_spec : float, optional
+        Specified roughness coefficient (m³) and index of the random layer.
+    band_cpm : tuple of float, optional
+        Band of the random layer, cycles/m.
+    iso8608_class : str, optional
+        ISO 8608 class letter of the random layer.
+    features : list of dict
+        The features, as plain dicts (positions from the start of the scored section).
+    source : Path, optional
+        The TOML or CRG file.
+    key : str, optional
+        Content hash of the grid (cache key); envelopes are cached under it.
+    from_cache : bool
+        Whether the grid was read from the on-disk cache.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        description: str,
+        x: np.ndarray,
+        y: np.ndarray,
+        z: np.ndarray,
+        lead_in_m: float,
+        scored_start_m: float,
+        scored_end_m: float,
+        *,
+        A_spec: float | None = None,
+        n_spec: float | None = None,
+        band_cpm: tuple[float, float] | None = None,
+        iso8608_class: str | None = None,
+        features: list[dict] | tuple = (),
+        source: Path | None = None,
+        key: str | None = None,
+        from_cache: bool = False,
+    ):
+        self.name = name
+        self.description = description
+        self.x = np.asarray(x, dtype=float)
+        self.y = np.asarray(y, dtype=float)
+        self.z = np.asarray(z, dtype=float)
+        if self.z.shape != (self.y.size, self.x.size):
+            raise ValueError(
+                f"z has shape {self.z.shape}, expected (ny, nx) = ({self.y.size}, {self.x.size})"
+            )
+        self.lead_in_m = float(lead_in_m)
+        self.scored_start_m = float(scored_start_m)
+        self.scored_end_m = float(scored_end_m)
+        self.A_spec = A_spec
+        self.n_spec = n_spec
+        self.band_cpm = tuple(band_cpm) if band_cpm is not None else None
+        self.iso8608_class = iso8608_class
+        self.features = [dict(f) for f in features]
+        self.source = source
+        self.key = key
+        self.from_cache = from_cache
+        self._envelopes: dict[tuple[float, float], np.ndarray] = {}
+
+    def __repr__(self) -> str:
+        return (
+            f"Road({self.name!r}, {self.length_m:g} m × {self.width_m:g} m, scored"
+            f" {self.scored_start_m:g}–{self.scored_end_m:g} m, grid {self.dx:g} × {self.dy:g} m)"
+        )
+
+    # --- geometry ---------------------------------------------------------------------
+
+    @property
+    def dx(self) -> float:
+        """Grid spacing along x, m."""
+        return float((self.x[-1] - self.x[0]) / (self.x.size - 1))
+
+    @property
+    def dy(self) -> float:
+        """Grid spacing along y, m."""
+        return float((self.y[-1] - self.y[0]) / (self.y.size - 1))
+
+    @property
+    def length_m(self) -> float:
+        """Total length of the grid (lead-in to run-out), m."""
+        return float(self.x[-1] - self.x[0])
+
+    @property
+    def width_m(self) -> float:
+        """Width of the grid, m."""
+        return float(self.y[-1] - self.y[0])
+
+    @property
+    def scored_length_m(self) -> float:
+        """Length of the scored section, m."""
+        return self.scored_end_m - self.scored_start_m
+
+    @property
+    def run_out_m(self) -> float:
+        """Length of the flat run-out at the end, m."""
+        return self.length_m - self.scored_end_m - (self.scored_start_m - self.lead_in_m)
+
+    def height(self, x, y) -> np.ndarray:
+        """Road height at ``(x, y)`` by bilinear interpolation, m (arrays broadcast).
+
+        Points outside the grid take the height of the nearest edge.
+        """
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        fx = np.clip((x - self.x[0]) / self.dx, 0.0, self.x.size - 1.0)
+        fy = np.clip((y - self.y[0]) / self.dy, 0.0, self.y.size - 1.0)
+        j = np.minimum(fx.astype(int), self.x.size - 2)
+        i = np.minimum(fy.astype(int), self.y.size - 2)
+        tx, ty = fx - j, fy - i
+        z = self.z
+        return (1 - ty) * ((1 - tx) * z[i, j] + tx * z[i, j + 1]) + ty * (
+            (1 - tx) * z[i + 1, j] + tx * z[i + 1, j + 1]
+        )
+
+    def scored_columns(self) -> slice:
+        """Column slice of the scored section (both ends included)."""
+        j0 = int(round((self.scored_start_m - self.x[0]) / self.dx))
+        j1 = int(round((self.scored_end_m - self.x[0]) / self.dx))
+        return slice(j0, j1 + 1)
+
+    def track(self, y: float) -> np.ndarray:
+        """Heights of the scored section along the line at lateral position ``y``, m
+        (linear between grid rows)."""
+        cols = self.scored_columns()
+        return self.height(self.x[cols], np.full(self.x[cols].size, float(y)))
+
+    # --- spectra ----------------------------------------------------------------------
+
+    def psd(self, y=0.0, band=None) -> tuple[np.ndarray, np.ndarray]:
+        """One-sided Welch PSD of the track(s) at ``y`` over the scored section.
+
+        Parameters
+        ----------
+        y : float or sequence of float
+            Lateral position(s), m; several tracks' PSDs are averaged.
+        band : tuple of float, optional
+            Keep only frequencies within (lo, hi), cycles/m. The Welch segment is four
+            wavelengths of ``lo`` (default 0.1 cycles/m), at most the scored length.
+
+        Returns
+        -------
+        phi : ndarray
+            Spatial frequency, cycles/m.
+        G : ndarray
+            PSD, m³ (m² per cycle/m).
+        """
+        ys = np.atleast_1d(np.asarray(y, dtype=float))
+        lo = band[0] if band is not None else FIT_BAND_CPM[0]
+        phi, G = track_psd(np.stack([self.track(v) for v in ys]), self.dx, lo)
+        if band is not None:
+            keep = (phi >= band[0]) & (phi <= band[1])
+            phi, G = phi[keep], G[keep]
+        return phi, G
+
+    def fit_psd(self, y=0.0, band=FIT_BAND_CPM) -> tuple[float, float]:
+        """Fit ``G = A·φ^-n`` to the Welch PSD of the track(s) at ``y``; returns (A m³, n)."""
+        phi, G = self.psd(y, band)
+        return fit_power_law(phi, G, band)
+
+    def coherence(
+        self, separation_m: float = TRACK_WIDTH_M, band_lo_cpm: float = FIT_BAND_CPM[0]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Magnitude-squared coherence of the tracks at ``±separation_m/2`` (Welch).
+
+        Returns
+        -------
+        phi : ndarray
+            Spatial frequency, cycles/m.
+        msc : ndarray
+            Coherence γ² in [0, 1] (a Welch estimate: incoherent tracks read ≈ 1/segments).
+        """
+        half = separation_m / 2.0
+        return track_coherence(self.track(half), self.track(-half), self.dx, band_lo_cpm)
+
+    @property
+    def rms_m(self) -> float:
+        """RMS of the centre-line height over the scored section about its mean, m."""
+        return float(np.std(self.track(0.0)))
+
+    def summary(self, band=FIT_BAND_CPM) -> dict:
+        """The ``roads show --json`` dict: scored length, grid, RMS, spec and fitted (A, n)."""
+        try:
+            A_fit, n_fit = self.fit_psd(0.0, band)
+        except ValueError:
+            A_fit = n_fit = None
+        phi, msc = self.coherence(TRACK_WIDTH_M, band[0])
+        bands = band_means(phi, msc, COHERENCE_BANDS_CPM)
+        return {
+            "name": self.name,
+            "description": self.description,
+            "length_m": self.scored_length_m,
+            "width_m": self.width_m,
+            "dx_m": self.dx,
+            "dy_m": self.dy,
+            "rms_m": self.rms_m,
+            "A_spec": self.A_spec,
+            "n_spec": self.n_spec,
+            "A_fit": A_fit,
+            "n_fit": n_fit,
+            "band_cpm": list(band),
+            "iso8608_class": self.iso8608_class,
+            "total_length_m": self.length_m,
+            "lead_in_m": self.lead_in_m,
+            "scored_start_m": self.scored_start_m,
+            "scored_end_m": self.scored_end_m,
+            "coherence_1p6m": [
+                {"band_cpm": [lo, hi], "msc": v}
+                for lo, hi, v in zip(
+                    COHERENCE_BANDS_CPM[:-1], COHERENCE_BANDS_CPM[1:], bands, strict=True
+                )
+            ],
+            "features": self.features,
+        }
+
+    # --- tyre envelope ----------------------------------------------------------------
+
+    def envelope(self, radius: float, width: float = 0.0) -> np.ndarray:
+        """Height of the lowest point of a rigid wheel resting on the road, m, shape (ny, nx).
+
+        Parameters
+        ----------
+        radius : float
+            Wheel (sphere) radius, m; the centre rests at ``envelope + radius``.
+        width : float
+            0 for a sphere; > 0 for a capsule, the sphere swept along y over ``width`` m.
+
+        Notes
+        -----
+        Exact grey-scale dilation for any radius (see :mod:`unsprung.road.envelope`); grid
+        points outside the road do not support the wheel. Cached in memory and on disk.
+        """
+        radius, width = float(radius), float(width)
+        memo = (radius, width)
+        if memo in self._envelopes:
+            return self._envelopes[memo]
+        key = (
+            cache.digest("envelope", self.key, f"{radius:.12g}", f"{width:.12g}")
+            if self.key
+            else None
+        )
+        env = cache.load(key, self.z.shape) if key else None
+        if env is None:
+            env = _envelope.envelope(self.z, self.dx, self.dy, radius, width)
+            if key:
+                cache.store(key, env)
+        env.flags.writeable = False
+        self._envelopes[memo] = env
+        return env
+
+    # --- output -----------------------------------------------------------------------
+
+    def to_trimesh(self, max_faces: int = 400_000):
+        """A :class:`trimesh.Trimesh` of the surface, regularly decimated to ≤ ``max_faces``."""
+        from unsprung.road.mesh import road_mesh
+
+        return road_mesh(self, max_faces)
+
+    def export(self, path, format: str | None = None, max_faces: int = 400_000) -> Path:
+        """Write the road to ``path`` atomically; the format defaults to the file suffix.
+
+        Formats: ``csv`` (``x_m, z_left_m, z_center_m, z_right_m``: tracks at y = +0.8, 0,
+        −0.8 m), ``npz`` (``x``, ``y``, ``z``), ``stl``/``obj``/``ply``/``glb`` (decimated
+        mesh), ``crg`` (OpenCRG, full grid).
+        """
+        from unsprung.road.mesh import export_road
+
+        return export_road(self, path, format, max_faces)

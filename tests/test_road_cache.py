@@ -1,0 +1,101 @@
+"""The on-disk road cache: hits, content addressing, corrupt entries, unwritable directory."""
+
+import numpy as np
+import pytest
+
+from unsprung.road import build, cache, load_road, parse_spec
+
+SPEC = {
+    "name": "cached",
+    "description": "cache test",
+    "length_m": 10.0,
+    "width_m": 2.0,
+    "seed": 4,
+    "lead_in_m": 2.0,
+    "taper_m": 1.0,
+    "run_out_m": 2.0,
+    "surface": {"roughness": {"A_m3": 5e-6, "n": 2.0}},
+}
+
+
+@pytest.fixture()
+def cache_dir(tmp_path, monkeypatch):
+    monkeypatch.setenv("UNSPRUNG_CACHE_DIR", str(tmp_path / "cache"))
+    return tmp_path / "cache" / "roads"
+
+
+def _spec(**changes):
+    return parse_spec({**SPEC, **changes}, "cached")
+
+
+def _no_generation(monkeypatch):
+    def fail(*args, **kwargs):
+        raise AssertionError("the generator ran although the grid is cached")
+
+    monkeypatch.setattr(build, "generate_heights", fail)
+
+
+def test_second_load_is_served_from_the_cache(cache_dir, monkeypatch):
+    first = build.build_road(_spec())
+    assert not first.from_cache
+    entry = cache.path_of(first.key)
+    assert entry.is_file() and entry.parent == cache_dir
+    _no_generation(monkeypatch)
+    second = build.build_road(_spec())
+    assert second.from_cache and second.key == first.key
+    assert np.array_equal(second.z, first.z)
+
+
+def test_key_follows_the_content(cache_dir):
+    a = build.build_road(_spec())
+    b = build.build_road(_spec(seed=5))
+    c = build.build_road(_spec(description="another description"))  # not part of the grid
+    assert a.key != b.key and a.key == c.key and c.from_cache
+
+
+@pytest.mark.parametrize("damage", ["truncate", "garbage", "flip"])
+def test_corrupt_entry_is_regenerated(cache_dir, damage):
+    road = build.build_road(_spec())
+    entry = cache.path_of(road.key)
+    raw = entry.read_bytes()
+    if damage == "truncate":
+        entry.write_bytes(raw[: len(raw) // 2])
+    elif damage == "garbage":
+        entry.write_bytes(b"not a zip file at all")
+    else:  # one flipped byte inside the array data: caught by the stored SHA-256
+        i = len(raw) // 2
+        entry.write_bytes(raw[:i] + bytes([raw[i] ^ 0xFF]) + raw[i + 1 :])
+    again = build.build_road(_spec())
+    assert not again.from_cache
+    assert np.array_equal(again.z, road.z)
+    assert build.build_road(_spec()).from_cache  # rewritten whole
+
+
+def test_envelope_is_cached_too(cache_dir, monkeypatch):
+    road = build.build_road(_spec())
+    env = road.envelope(0.3)
+    key = cache.digest("envelope", road.key, "0.3", "0")
+    assert cache.path_of(key).is_file()
+    from unsprung.road import surface
+
+    def fail(*args, **kwargs):
+        raise AssertionError("envelope recomputed although cached")
+
+    monkeypatch.setattr(surface._envelope, "envelope", fail)
+    fresh = build.build_road(_spec())
+    assert np.array_equal(fresh.envelope(0.3), env)
+
+
+def test_unwritable_cache_is_skipped(tmp_path, monkeypatch):
+    blocker = tmp_path / "file"
+    blocker.write_text("a file where the cache directory should be")
+    monkeypatch.setenv("UNSPRUNG_CACHE_DIR", str(blocker))
+    road = build.build_road(_spec())
+    assert not road.from_cache and road.z.shape == (101, 801)
+    assert road.envelope(0.3).shape == road.z.shape
+
+
+def test_bundled_road_uses_the_cache(cache_dir, monkeypatch):
+    first = load_road("qc_bump")
+    _no_generation(monkeypatch)
+    assert load_road("qc_bump").from_cache and first.key
