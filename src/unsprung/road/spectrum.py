@@ -90,10 +90,12 @@ def track_coherence(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Magnitude-squared coherence of two tracks (Welch, same segments as :func:`track_psd`).
 
-    With K averaged segments, incoherent tracks read about 1/K, not 0. Where a track has no
-    power (a flat road) the coherence is NaN.
+    The segment is at most a quarter of the record, so at least 7 segments (50 % overlap)
+    are averaged — one segment would read 1 everywhere. With K segments, incoherent tracks
+    read about 1/K, not 0. Where a track has no power (a flat road) the coherence is NaN.
     """
-    nper = welch_segment(z_a.shape[-1], dx_m, band_lo_cpm)
+    n = z_a.shape[-1]
+    nper = min(welch_segment(n, dx_m, band_lo_cpm), max(8, n // 4))
     with np.errstate(invalid="ignore", divide="ignore"):
         return signal.coherence(z_a, z_b, fs=1.0 / dx_m, window="hann", nperseg=nper)
 
