@@ -19,6 +19,15 @@ from typing import IO, Any
 from unsprung.errors import InputError
 
 
+def _current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _current_umask()
+
+
 def ensure_dir(path: str | os.PathLike) -> Path:
     """Create ``path`` (and parents) as a directory, or raise :class:`InputError`."""
     path = Path(path)
@@ -45,6 +54,8 @@ def atomic_write(path: str | os.PathLike, mode: str = "w", **open_kwargs: Any) -
         open_kwargs.setdefault("encoding", "utf-8")
         open_kwargs.setdefault("newline", "")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    # mkstemp makes the file private (0600); give it the mode a plain open() would
+    os.chmod(tmp, 0o666 & ~_UMASK)
     try:
         with os.fdopen(fd, mode, **open_kwargs) as fh:
             yield fh
