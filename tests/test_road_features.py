@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from unsprung.road import load_road, parse_spec
+from unsprung.road import load_road, parse_spec, read_spec
 from unsprung.road.features import bump, corrugations, potholes
 
 
@@ -92,13 +92,16 @@ def test_bump_shape():
 
 
 def test_pothole_road_has_its_potholes_at_the_stated_places():
+    from unsprung.road import build_road, resolve_road
+
     road = load_road("gerotek_potholes")
+    bare = build_road(read_spec(resolve_road("gerotek_potholes")).without_features())
     f = road.features[0]
     for x, y in zip(f["x_m"], f["y_m"], strict=True):
         xr = road.scored_start_m + x
-        centre = road.height(xr, y)
-        rim = road.height(xr - 1.0, y)
-        assert centre < rim - 0.04  # 80 mm below the rough road around it (± roughness)
+        # the features add to the same roughness: 80 mm deep at the centre, nothing 1 m off
+        assert road.height(xr, y) - bare.height(xr, y) == pytest.approx(-0.08, abs=1e-9)
+        assert road.height(xr - 1.0, y) - bare.height(xr - 1.0, y) == pytest.approx(0.0, abs=1e-9)
 
 
 def test_feature_in_toml_must_fit_the_scored_section():

@@ -18,7 +18,7 @@ cost per control step is one call per controller, not one per simulation.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -66,10 +66,17 @@ def assign(controllers: Sequence[Controller], sims_each: int = 1) -> list[Contro
     ]
 
 
-def run_closed_loop(plant: Plant, groups: Sequence[ControllerGroup], n_control: int) -> None:
+def run_closed_loop(
+    plant: Plant,
+    groups: Sequence[ControllerGroup],
+    n_control: int,
+    progress: Callable[[float], None] | None = None,
+    n_reports: int = 50,
+) -> None:
     """Run ``n_control`` control steps of ``plant`` under ``groups``.
 
     Each controller is reset for its block size and the plant's control period first.
+    ``progress`` is called with the fraction done about ``n_reports`` times.
     """
     covered = np.zeros(plant.n_sim, dtype=int)
     for g in groups:
@@ -81,9 +88,12 @@ def run_closed_loop(plant: Plant, groups: Sequence[ControllerGroup], n_control: 
         raise ValueError("every simulation must be driven by exactly one controller")
     f_c = np.zeros((plant.n_sim, plant.n_corner))
     blocks = [(g.controller, g.rows, g.state) for g in groups]
+    report = max(1, n_control // n_reports) if progress else n_control + 1
     for k in range(n_control):
         plant.sense()
         for controller, rows, state in blocks:
             f_c[rows] = controller(state)
         plant.actuate(f_c)
         plant.advance(k)
+        if k % report == report - 1:
+            progress((k + 1) / n_control)

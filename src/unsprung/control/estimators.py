@@ -28,7 +28,9 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.fft
-import scipy.signal
+
+#: Window shapes (symmetric, as in the thesis's Fig. 4.3).
+WINDOWS = {"hamming": np.hamming, "hann": np.hanning, "blackman": np.blackman, "boxcar": np.ones}
 
 
 class STFTEstimator:
@@ -41,7 +43,7 @@ class STFTEstimator:
     window_s : float
         Window length, s.
     window : str
-        Window name for :func:`scipy.signal.get_window` (default Hamming).
+        Window shape, one of :data:`WINDOWS` (default Hamming).
     zero_pad : int
         FFT length as a multiple of the window length.
     interpolate : bool
@@ -68,7 +70,9 @@ class STFTEstimator:
         if self.n < 4:
             raise ValueError(f"STFT: window of {self.n} samples is too short")
         self.nfft = self.n * int(zero_pad)
-        self.taper = scipy.signal.get_window(window, self.n, fftbins=False)
+        if window not in WINDOWS:
+            raise ValueError(f"STFT: unknown window {window!r}; choose one of {', '.join(WINDOWS)}")
+        self.taper = WINDOWS[window](self.n)
         self.interpolate = bool(interpolate)
         self.min_rms = float(min_rms)
         self.bin_hz = self.fs_hz / self.nfft

@@ -1,0 +1,254 @@
+<!--
+  unsprung: the four-wheel in-wheel-motor (IWM) car of thesis §2.6, Table 2.2.
+
+  What comes from the thesis (Table 2.2): total mass 1619.96 kg; wheelbase 2.800 m with the
+  CoG 1.075 m behind the front axle and 1.725 m ahead of the rear; springs at the wheel
+  25 000 (front) / 30 000 (rear) N/m; dampers at the wheel 2 500 / 3 000 N·s/m; tyre
+  stiffness 300 kN/m and c_a 800 N·s/m (Table 3.2).
+
+  What we assumed (the thesis ran IPG CarMaker with MF-Swift tyres; DESIGN §3):
+    - unsprung mass 70 kg per corner, the quarter car's IWM share 100/580 of 406 kg;
+      69 kg above the tyre spring (hub, upright, motor stator) and 1 kg below it (tread
+      0.5 kg and the spinning probe wheel 0.5 kg). The conventional variant (56 kg per
+      corner, same total mass) is made by unsprung.vehicle through MjSpec;
+    - tyre damping c_t 100 N·s/m; wheel radius R 0.31 m; track 1.6 m;
+    - sprung-body inertia Ixx 500, Iyy 2500, Izz 2800 kg·m² about its own CoG;
+    - sprung CoG 0.55 m above the road at design ride height;
+    - suspension travel +80 mm bump / −100 mm rebound from static, bump stops as soft
+      joint limits; active actuator limit ±6 kN; motor torque limit ±800 N·m at the wheel;
+    - front steering about a vertical axis through the wheel centre (no caster, no
+      kingpin offset), rear wheels fixed; no anti-dive/anti-squat geometry (slide joints).
+
+  Derived numbers (recomputed by unsprung.vehicle from the compiled masses; a test checks
+  that these literals agree):
+    sprung mass      m_s = 1619.96 − 4·70 = 1339.96 kg
+    sprung CoG       a_s = (1619.96·1.075 − 2·70·2.8) / 1339.96 = 1.007088 m behind the front
+                     axle (the 140 kg of rear unsprung mass pulls the total CoG back)
+    static tyre load F_z0 = 1619.96·9.81·1.725/2.8 / 2 = 4895.24 N front,
+                     1619.96·9.81·1.075/2.8 / 2 = 3050.66 N rear
+    sprung load      W_s = F_z0 − 70·9.81 = 4208.54 N front, 2363.96 N rear
+    springref        susp: −W_s/k_s = −0.168342 m front, −0.078799 m rear
+                     tyre: −(F_z0 − 1·9.81)/k_t = −0.016285 m front, −0.010136 m rear
+                     so every joint sits at qpos = 0 in static equilibrium.
+
+  Contact design (DESIGN §3; measured in tests/test_vehicle_contact.py): the wheel touches
+  the road through a small sphere "probe" of radius r_p = 0.02 m centred on the wheel axle.
+  Each probe touches only its own ground patch, a plane on a mocap body ("*_patch", explicit
+  <pair>s). unsprung.simulate moves each patch every physics step to the tangent plane of
+  the wheel-centre surface C = Road.envelope(R) + R at the probe's mid-step position,
+  lowered by r_p along the normal, so the probe's centre - the wheel centre - rides on C:
+  where a rigid wheel of radius R resting on the raw road has its centre. Here, without
+  Python, the patches are the flat road (z = R − r_p = 0.29 m). (A probe on a MuJoCo
+  heightfield of the envelope was the first design; MuJoCo's sphere-prism collision on a
+  2 cm grid gives contacts with tilted normals at prism edges that brake the car from 60 to
+  25 km/h in half a second on a flat road, so it is kept only as a contact option.)
+  Rolling makes the probe spin at v/r_p instead of v/R, so the motor acts through gear
+  r_p/R = 0.064516 (ctrl is the real wheel torque, N·m) and the wheel's spin inertia is the
+  real 1.3 kg·m² scaled by (r_p/R)² = 0.0041623: 0.005411 kg·m². Rolling, drive force and
+  spin energy then match the real wheel. The drive reaction torque on the hub is r_p/R of
+  the real one; tests/test_vehicle_contact.py shows the pitch moment it misses is small.
+
+  Signs: joint "*_susp" is the hub's travel relative to the body, up (bump) positive;
+  "*_tyre" the tread's travel relative to the hub, up (compression) positive. The
+  actuator "*_damper_act" has gear −1 so that its ctrl is F_c of DESIGN §2 (positive pushes
+  the body up and the hub down). Tyre load F_z = k_t·(q_tyre − springref) + c_t·q̇_tyre +
+  m_below·g (the spring force plus the 1 kg below it), F_z0 at rest.
+
+  The file compiles on its own on a flat road; unsprung.vehicle adds the road (a visual
+  heightfield of the raw surface) and unsprung.simulate moves the patches.
+-->
+<mujoco model="iwm_car">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -9.81">
+    <flag warmstart="enable"/>
+  </option>
+  <size memory="8M"/>
+
+  <default>
+    <geom contype="0" conaffinity="0" group="1"/>
+    <default class="suspension">
+      <joint type="slide" axis="0 0 1" limited="true" range="-0.10 0.08" margin="0"
+             solreflimit="0.01 1.0" solimplimit="0.95 0.99 0.005"/>
+      <default class="suspension_front">
+        <joint stiffness="25000" damping="2500" springref="-0.168342"/>
+      </default>
+      <default class="suspension_rear">
+        <joint stiffness="30000" damping="3000" springref="-0.078799"/>
+      </default>
+    </default>
+    <default class="tyre">
+      <joint type="slide" axis="0 0 1" limited="false"/>
+      <default class="tyre_front">
+        <joint stiffness="300000" damping="100" springref="-0.016285"/>
+      </default>
+      <default class="tyre_rear">
+        <joint stiffness="300000" damping="100" springref="-0.010136"/>
+      </default>
+    </default>
+    <default class="steer">
+      <joint type="hinge" axis="0 0 1" limited="true" range="-0.35 0.35" armature="0.3"
+             damping="5"/>
+    </default>
+    <default class="spin">
+      <joint type="hinge" axis="0 1 0" limited="false" damping="0"/>
+    </default>
+    <default class="probe">
+      <geom type="sphere" size="0.02" contype="0" conaffinity="0" condim="3" group="3"
+            priority="1" friction="1.0 0.005 0.0001" solref="0.002 1"
+            solimp="0.99 0.999 0.001 0.5 2" rgba="1 0.5 0 1"/>
+    </default>
+    <default class="patch">
+      <geom type="plane" size="0.3 0.3 0.01" contype="0" conaffinity="0" group="3"
+            rgba="0.3 0.8 0.3 0.4"/>
+    </default>
+    <default class="wheel_visual">
+      <geom type="cylinder" size="0.31 0.10" zaxis="0 1 0" rgba="0.12 0.12 0.12 1"/>
+    </default>
+    <default class="hub">
+      <site type="sphere" size="0.03" rgba="0.2 0.6 1 1"/>
+    </default>
+  </default>
+
+  <worldbody>
+    <!-- ground patches: on a flat road at z = 0 a probe rests on z = R − r_p = 0.29 m -->
+    <body name="fl_patch" mocap="true" pos="1.007088 0.8 0.29"><geom name="fl_patch" class="patch"/></body>
+    <body name="fr_patch" mocap="true" pos="1.007088 -0.8 0.29"><geom name="fr_patch" class="patch"/></body>
+    <body name="rl_patch" mocap="true" pos="-1.792912 0.8 0.29"><geom name="rl_patch" class="patch"/></body>
+    <body name="rr_patch" mocap="true" pos="-1.792912 -0.8 0.29"><geom name="rr_patch" class="patch"/></body>
+    <light name="sun" pos="0 0 10" dir="0 0 -1" directional="true"/>
+
+    <body name="chassis" pos="0 0 0.55">
+      <freejoint name="chassis"/>
+      <inertial pos="0 0 0" mass="1339.96" diaginertia="500 2500 2800"/>
+      <site name="cog" pos="0 0 0" size="0.04"/>
+      <geom name="body_shell" type="box" pos="-0.4 0 0.1" size="2.1 0.85 0.25"
+            rgba="0.7 0.1 0.1 0.6"/>
+      <site name="fl_body_site" pos="1.007088 0.8 -0.24" size="0.02"/>
+      <site name="fr_body_site" pos="1.007088 -0.8 -0.24" size="0.02"/>
+      <site name="rl_body_site" pos="-1.792912 0.8 -0.24" size="0.02"/>
+      <site name="rr_body_site" pos="-1.792912 -0.8 -0.24" size="0.02"/>
+
+      <!-- front left -->
+      <body name="fl_hub" pos="1.007088 0.8 -0.24" childclass="hub">
+        <joint name="fl_susp" class="suspension_front"/>
+        <inertial pos="0 0 0" mass="69" diaginertia="1.0 1.2 1.0"/>
+        <site name="fl_hub_site"/>
+        <geom name="fl_wheel_visual" class="wheel_visual"/>
+        <body name="fl_tread">
+          <joint name="fl_tyre" class="tyre_front"/>
+          <joint name="fl_steer" class="steer"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+          <body name="fl_wheel">
+            <joint name="fl_spin" class="spin"/>
+            <inertial pos="0 0 0" mass="0.5" diaginertia="0.003 0.005411 0.003"/>
+            <geom name="fl_probe" class="probe"/>
+          </body>
+        </body>
+      </body>
+
+      <!-- front right -->
+      <body name="fr_hub" pos="1.007088 -0.8 -0.24" childclass="hub">
+        <joint name="fr_susp" class="suspension_front"/>
+        <inertial pos="0 0 0" mass="69" diaginertia="1.0 1.2 1.0"/>
+        <site name="fr_hub_site"/>
+        <geom name="fr_wheel_visual" class="wheel_visual"/>
+        <body name="fr_tread">
+          <joint name="fr_tyre" class="tyre_front"/>
+          <joint name="fr_steer" class="steer"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+          <body name="fr_wheel">
+            <joint name="fr_spin" class="spin"/>
+            <inertial pos="0 0 0" mass="0.5" diaginertia="0.003 0.005411 0.003"/>
+            <geom name="fr_probe" class="probe"/>
+          </body>
+        </body>
+      </body>
+
+      <!-- rear left -->
+      <body name="rl_hub" pos="-1.792912 0.8 -0.24" childclass="hub">
+        <joint name="rl_susp" class="suspension_rear"/>
+        <inertial pos="0 0 0" mass="69" diaginertia="1.0 1.2 1.0"/>
+        <site name="rl_hub_site"/>
+        <geom name="rl_wheel_visual" class="wheel_visual"/>
+        <body name="rl_tread">
+          <joint name="rl_tyre" class="tyre_rear"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+          <body name="rl_wheel">
+            <joint name="rl_spin" class="spin"/>
+            <inertial pos="0 0 0" mass="0.5" diaginertia="0.003 0.005411 0.003"/>
+            <geom name="rl_probe" class="probe"/>
+          </body>
+        </body>
+      </body>
+
+      <!-- rear right -->
+      <body name="rr_hub" pos="-1.792912 -0.8 -0.24" childclass="hub">
+        <joint name="rr_susp" class="suspension_rear"/>
+        <inertial pos="0 0 0" mass="69" diaginertia="1.0 1.2 1.0"/>
+        <site name="rr_hub_site"/>
+        <geom name="rr_wheel_visual" class="wheel_visual"/>
+        <body name="rr_tread">
+          <joint name="rr_tyre" class="tyre_rear"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/>
+          <body name="rr_wheel">
+            <joint name="rr_spin" class="spin"/>
+            <inertial pos="0 0 0" mass="0.5" diaginertia="0.003 0.005411 0.003"/>
+            <geom name="rr_probe" class="probe"/>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+
+  <contact>
+    <!-- the same contact as the probe class: stiff (solref 2 ms), Coulomb friction 1.0 -->
+    <pair name="fl_contact" geom1="fl_probe" geom2="fl_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
+          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+    <pair name="fr_contact" geom1="fr_probe" geom2="fr_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
+          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+    <pair name="rl_contact" geom1="rl_probe" geom2="rl_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
+          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+    <pair name="rr_contact" geom1="rr_probe" geom2="rr_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
+          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+  </contact>
+
+  <actuator>
+    <!-- suspension control force F_c (N): gear −1 turns the joint's hub-up sign into F_c's -->
+    <motor name="fl_damper_act" joint="fl_susp" gear="-1" ctrlrange="-6000 6000"/>
+    <motor name="fr_damper_act" joint="fr_susp" gear="-1" ctrlrange="-6000 6000"/>
+    <motor name="rl_damper_act" joint="rl_susp" gear="-1" ctrlrange="-6000 6000"/>
+    <motor name="rr_damper_act" joint="rr_susp" gear="-1" ctrlrange="-6000 6000"/>
+    <!-- in-wheel motors: ctrl is the real wheel torque (N·m), gear r_p/R (see above) -->
+    <motor name="fl_motor" joint="fl_spin" gear="0.064516" ctrlrange="-800 800"/>
+    <motor name="fr_motor" joint="fr_spin" gear="0.064516" ctrlrange="-800 800"/>
+    <motor name="rl_motor" joint="rl_spin" gear="0.064516" ctrlrange="-800 800"/>
+    <motor name="rr_motor" joint="rr_spin" gear="0.064516" ctrlrange="-800 800"/>
+    <!-- front steering servos (rad) -->
+    <position name="fl_steer_act" joint="fl_steer" kp="3000" kv="60" ctrlrange="-0.35 0.35"/>
+    <position name="fr_steer_act" joint="fr_steer" kp="3000" kv="60" ctrlrange="-0.35 0.35"/>
+  </actuator>
+
+  <sensor>
+    <framelinvel name="fl_body_vel" objtype="site" objname="fl_body_site"/>
+    <framelinvel name="fr_body_vel" objtype="site" objname="fr_body_site"/>
+    <framelinvel name="rl_body_vel" objtype="site" objname="rl_body_site"/>
+    <framelinvel name="rr_body_vel" objtype="site" objname="rr_body_site"/>
+    <framelinvel name="fl_hub_vel" objtype="site" objname="fl_hub_site"/>
+    <framelinvel name="fr_hub_vel" objtype="site" objname="fr_hub_site"/>
+    <framelinvel name="rl_hub_vel" objtype="site" objname="rl_hub_site"/>
+    <framelinvel name="rr_hub_vel" objtype="site" objname="rr_hub_site"/>
+    <framelinacc name="fl_body_acc" objtype="site" objname="fl_body_site"/>
+    <framelinacc name="fr_body_acc" objtype="site" objname="fr_body_site"/>
+    <framelinacc name="rl_body_acc" objtype="site" objname="rl_body_site"/>
+    <framelinacc name="rr_body_acc" objtype="site" objname="rr_body_site"/>
+    <framelinacc name="fl_hub_acc" objtype="site" objname="fl_hub_site"/>
+    <framelinacc name="fr_hub_acc" objtype="site" objname="fr_hub_site"/>
+    <framelinacc name="rl_hub_acc" objtype="site" objname="rl_hub_site"/>
+    <framelinacc name="rr_hub_acc" objtype="site" objname="rr_hub_site"/>
+    <framelinacc name="body_acc" objtype="site" objname="cog"/>
+    <framepos name="fl_wheel_pos" objtype="body" objname="fl_wheel"/>
+    <framepos name="fr_wheel_pos" objtype="body" objname="fr_wheel"/>
+    <framepos name="rl_wheel_pos" objtype="body" objname="rl_wheel"/>
+    <framepos name="rr_wheel_pos" objtype="body" objname="rr_wheel"/>
+  </sensor>
+</mujoco>

@@ -1,0 +1,70 @@
+"""``unsprung run``: one full-car run, printing its KPIs."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+#: Keys of ``unsprung run --json``, in order.
+RUN_KEYS = (
+    "road", "speed_kmh", "controller", "vehicle", "a_peak", "vdv_v", "vdv_ms", "msdv", "aw_v",
+    "sigma_fz", "e_c", "sim_time_s", "wall_time_s", "speed_mean_kmh", "speed_max_error_kmh",
+    "speed_max_error_1s_kmh", "lateral_max_m",
+)  # fmt: skip
+
+
+def _speed(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value) or not 0 < value <= 200:
+        raise argparse.ArgumentTypeError(f"speed {text} km/h is outside (0, 200]")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from unsprung.vehicle import VEHICLES
+
+    p = sub.add_parser("run", help="drive the full car over a road and print its KPIs")
+    p.add_argument("--road", required=True, help="bundled road name, road TOML or .crg file")
+    p.add_argument("--speed", required=True, type=_speed, metavar="KMH", help="speed, km/h")
+    p.add_argument("--controller", default="passive", metavar="NAME", help="suspension law")
+    p.add_argument("--vehicle", default="iwm", choices=sorted(VEHICLES), help="car variant")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from unsprung.control.registry import get_law
+    from unsprung.road import load_road
+    from unsprung.simulate import simulate
+
+    get_law(args.controller)  # check every name before any work
+    road = load_road(args.road)
+    progress = None
+    if sys.stderr.isatty() and not args.json:
+
+        def progress(frac):
+            print(f"\r{args.controller} on {road.name} at {args.speed:g} km/h: {frac:5.1%}",
+                  end="", file=sys.stderr, flush=True)  # fmt: skip
+
+    r = simulate(road, args.speed, args.controller, args.vehicle, progress=progress)
+    if progress:
+        print(file=sys.stderr)
+    out = {"road": r.road, "speed_kmh": r.speed_kmh, "controller": r.controller,
+           "vehicle": r.vehicle, **r.kpis}  # fmt: skip
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    units = {"a_peak": "m/s²", "vdv_v": "m/s^1.75", "vdv_ms": "m/s^1.75", "msdv": "m/s^1.5",
+             "aw_v": "m/s²", "sigma_fz": "–", "e_c": "N", "sim_time_s": "s", "wall_time_s": "s",
+             "speed_mean_kmh": "km/h", "speed_max_error_kmh": "km/h",
+             "speed_max_error_1s_kmh": "km/h", "lateral_max_m": "m"}  # fmt: skip
+    for key in RUN_KEYS:
+        value = out.get(key)
+        text = f"{value:.4g}" if isinstance(value, float) else str(value)
+        print(f"{key:24s} {text:>12s} {units.get(key, '')}")
+    return 0

@@ -1,0 +1,142 @@
+"""The linear seven-degree-of-freedom full car: body heave, pitch, roll and four hub travels.
+
+Coordinates ``q = (z, θ, φ, z_u,fl, z_u,fr, z_u,rl, z_u,rr)``: CoG heave (up), pitch θ
+about +y (nose down positive), roll φ about +x (left side up positive), hub heights.
+Corner i of the body at ``(x_i, y_i)`` moves by ``z − x_i θ + y_i φ``. Per corner, the
+suspension spring/damper ``k_s, c_s`` and the control force ``F_c`` (DESIGN §2) act between
+body corner and hub; the tyre ``k_t, c_t`` between hub and road. Small angles, no
+lift-off: the linearisation of the MuJoCo car about its static equilibrium. The body's
+pitch and roll inertias include what rotates rigidly with it (the hubs' own inertia and
+their horizontal motion at hub height), read from the compiled MuJoCo model, so the two
+models describe the same car.
+
+``M q̈ + C q̇ + K q = B_r z_r + B_v ż_r + B_f F_c`` with ``z_r``, ``F_c`` per corner.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import integrate
+
+from unsprung.vehicle import CORNERS, CarInfo
+
+N_DOF = 7
+
+
+@dataclass(frozen=True)
+class FullCarLinear:
+    """Matrices of the linear full car (SI units)."""
+
+    m: np.ndarray
+    c: np.ndarray
+    k: np.ndarray
+    b_r: np.ndarray
+    b_v: np.ndarray
+    b_f: np.ndarray
+    corner_map: np.ndarray  # (4, 3): body (z, θ, φ) → corner heights
+    info: CarInfo
+
+    def state_matrices(self):
+        """First-order form ``ẋ = A x + ...`` with ``x = (q, q̇)``."""
+        minv = np.linalg.inv(self.m)
+        a = np.block([[np.zeros((N_DOF, N_DOF)), np.eye(N_DOF)], [-minv @ self.k, -minv @ self.c]])
+        return a, minv
+
+    def eigenfrequencies_hz(self) -> np.ndarray:
+        """Undamped natural frequencies, Hz, ascending."""
+        w2 = np.linalg.eigvals(np.linalg.solve(self.m, self.k)).real
+        return np.sort(np.sqrt(np.abs(w2))) / (2 * np.pi)
+
+    def response(self, f_hz: np.ndarray, road_phasors: np.ndarray) -> np.ndarray:
+        """Complex ``q(f)`` (n_f, 7) for corner road inputs ``z_r = phasor·e^{jωt}``.
+
+        ``road_phasors`` is (n_f, 4) or (4,).
+        """
+        s = 2j * np.pi * np.asarray(f_hz, dtype=float)
+        zr = np.broadcast_to(road_phasors, (s.size, 4))
+        dyn = s[:, None, None] ** 2 * self.m + s[:, None, None] * self.c + self.k
+        rhs = (zr @ self.b_r.T) + s[:, None] * (zr @ self.b_v.T)
+        return np.linalg.solve(dyn, rhs[..., None])[..., 0]
+
+
+def wheelbase_phasors(info: CarInfo, f_hz: np.ndarray, speed: float) -> np.ndarray:
+    """Road phasors of a road that varies along x only, driven at ``speed`` m/s.
+
+    The rear wheels meet what the front ones met a wheelbase earlier.
+    """
+    delay = info.wheelbase / speed
+    rear = np.exp(-2j * np.pi * np.asarray(f_hz) * delay)
+    one = np.ones_like(rear)
+    return np.stack([one, one, rear, rear], axis=-1)
+
+
+def from_car(model, info: CarInfo) -> FullCarLinear:
+    """Assemble the linear full car from the compiled MuJoCo car and its :class:`CarInfo`."""
+    chassis = model.body("chassis")
+    inertia = np.array(chassis.inertia, dtype=float)  # principal, body frame
+    i_pitch, i_roll = inertia[1], inertia[0]
+    for c in CORNERS:
+        for part in ("hub", "tread", "wheel"):
+            body = model.body(f"{c}_{part}")
+            height = model.body(f"{c}_hub").pos[2]
+            i_pitch += body.inertia[1] + body.mass[0] * height**2
+            i_roll += body.inertia[0] + body.mass[0] * height**2
+    t = np.column_stack([np.ones(4), -info.corner_x, info.corner_y])  # (4, 3)
+    m = np.diag([info.sprung_mass, i_pitch, i_roll, *info.m_u])
+    k = np.zeros((N_DOF, N_DOF))
+    c = np.zeros((N_DOF, N_DOF))
+    b_r = np.zeros((N_DOF, 4))
+    b_v = np.zeros((N_DOF, 4))
+    b_f = np.zeros((N_DOF, 4))
+    for i in range(4):
+        # relative coordinate of the suspension: body corner − hub
+        d = np.zeros(N_DOF)
+        d[:3] = t[i]
+        d[3 + i] = -1.0
+        k += info.k_s[i] * np.outer(d, d)
+        c += info.c_s[i] * np.outer(d, d)
+        hub = 3 + i
+        k[hub, hub] += info.k_t[i]
+        c[hub, hub] += info.c_t[i]
+        b_r[hub, i] = info.k_t[i]
+        b_v[hub, i] = info.c_t[i]
+        b_f[:, i] = d  # F_c pushes the body corner up and the hub down
+    return FullCarLinear(m, c, k, b_r, b_v, b_f, t, info)
+
+
+def simulate_uns(
+    lin: FullCarLinear,
+    t: np.ndarray,
+    z_r,
+    zr_dot,
+    c_a: float,
+    max_step: float = 2e-3,
+) -> np.ndarray:
+    """Integrate the linear car under active UNS (``F_c = −c_a ż_u``) with ``solve_ivp``.
+
+    ``z_r(t)``, ``zr_dot(t)`` return the four corner road heights and velocities. Returns
+    the CoG vertical acceleration at the times ``t`` (m/s²). RK45 with ``max_step`` so it
+    resolves the wheel-hop mode (11 Hz) and the road's content.
+    """
+    a, minv = lin.state_matrices()
+    # UNS is linear velocity feedback: fold it into the damping matrix
+    feedback = np.zeros((N_DOF, N_DOF))
+    for i in range(4):
+        feedback[:, 3 + i] += -c_a * lin.b_f[:, i]  # B_f F_c with F_c = −c_a ż_u,i
+    c_cl = lin.c - feedback
+    a[N_DOF:, N_DOF:] = -minv @ c_cl
+    b_r = minv @ lin.b_r
+    b_v = minv @ lin.b_v
+
+    def rhs(time, x):
+        out = a @ x
+        out[N_DOF:] += b_r @ z_r(time) + b_v @ zr_dot(time)
+        return out
+
+    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), np.zeros(2 * N_DOF), t_eval=t,
+                              max_step=max_step, rtol=1e-6, atol=1e-9)  # fmt: skip
+    x = sol.y.T
+    acc = x @ a[N_DOF].T + np.array([b_r[0] @ z_r(ti) + b_v[0] @ zr_dot(ti) for ti in t])
+    return acc

@@ -1,0 +1,178 @@
+"""A full-car run's record: the trace of named signals and its KPIs (DESIGN §6).
+
+Trace arrays have one row per recorded step (``(n,)`` or ``(n, 4)`` with corners
+``fl, fr, rl, rr``), SI units, world frame z up:
+
+- ``t`` time (s); ``pos`` (n, 3) and ``quat`` (n, 4, w x y z) of the sprung body at its CoG;
+  ``roll``, ``pitch``, ``yaw`` (rad);
+- ``a_z`` CoG vertical acceleration with gravity removed (m/s²);
+- ``zs_dot``, ``zs_ddot``, ``zu_dot``, ``zu_ddot``: sprung (at the corner) and unsprung
+  vertical velocity and acceleration; ``stroke``, ``stroke_dot``: suspension extension from
+  static and its rate;
+- ``f_c`` applied control force (N, after actuator saturation), ``f_z`` tyre load (N),
+  ``liftoff`` (tyre load under 2 % of static), ``mode`` (controller mode index, named by
+  ``mode_names``), ``f_est`` (estimated vibration frequency, Hz; NaN where none);
+- ``wheel_angle`` real wheel spin angle (rad), ``speed`` forward speed (m/s), ``lateral``
+  offset from the centre line (m), ``motor_torque`` (N·m at the wheel), ``steer`` (rad,
+  front wheels).
+
+Accelerations come from the accelerometer sensors of the step before (1 ms earlier than
+the row's time); a pure delay that no metric notices. ``scored`` is the slice of rows from
+the front axle entering the scored section to the rear axle leaving it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from unsprung import kpi
+from unsprung.errors import SimulationError
+from unsprung.vehicle import CORNERS, CarInfo
+
+
+@dataclass
+class Trace:
+    t: np.ndarray
+    pos: np.ndarray
+    quat: np.ndarray
+    roll: np.ndarray
+    pitch: np.ndarray
+    yaw: np.ndarray
+    a_z: np.ndarray
+    zs_dot: np.ndarray
+    zs_ddot: np.ndarray
+    zu_dot: np.ndarray
+    zu_ddot: np.ndarray
+    stroke: np.ndarray
+    stroke_dot: np.ndarray
+    f_c: np.ndarray
+    f_z: np.ndarray
+    liftoff: np.ndarray
+    mode: np.ndarray
+    f_est: np.ndarray
+    wheel_angle: np.ndarray
+    speed: np.ndarray
+    lateral: np.ndarray
+    motor_torque: np.ndarray
+    steer: np.ndarray
+    scored: slice
+    dt: float
+    mode_names: tuple[str, ...] = ()
+
+
+@dataclass
+class Run:
+    """One car's run: what was simulated, its trace, KPIs and (if it failed) the error."""
+
+    road: str
+    speed_kmh: float
+    controller: str
+    vehicle: str
+    trace: Trace
+    info: CarInfo
+    error: SimulationError | None = None
+    kpis: dict = field(default_factory=dict)
+    wall_time_s: float = float("nan")
+    crossovers_hz: np.ndarray | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None
+
+
+def _euler(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    w, x, y, z = quat.T
+    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return roll, pitch, yaw
+
+
+def _scored_rows(x_cog: np.ndarray, info: CarInfo, road) -> slice:
+    front = x_cog + info.front_axle_x
+    rear = x_cog + info.rear_axle_x
+    start = int(np.searchsorted(front, road.scored_start_m))
+    end = int(np.searchsorted(rear, road.scored_end_m))
+    return slice(start, max(start, end))
+
+
+def build_trace(plant, i: int) -> Trace:
+    """The named signals of simulation ``i`` of a finished :class:`FullCarPlant`."""
+    rec, info, cfg = plant.recorder, plant.info, plant.cfg
+    n = rec.rows
+    qpos, qvel = rec.qpos[:n, i], rec.qvel[:n, i]
+    sd, ctrl = rec.sensordata[:n, i], rec.ctrl[:n, i]
+    g = info.gravity
+    sensed = sd[:, plant._i_sense].reshape(n, 4, 4)
+    q_tyre, v_tyre = qpos[:, plant._q_tyre], qvel[:, plant._v_tyre]
+    f_z = info.f_z0 + info.k_t * q_tyre + info.c_t * v_tyre
+    spin = np.array([plant.model.joint(f"{c}_spin").qposadr[0] for c in CORNERS])
+    steer = np.array([plant.model.joint(f"{c}_steer").qposadr[0] for c in ("fl", "fr")])
+    dt = cfg.control_dt * cfg.record_every
+    quat = qpos[:, 3:7]
+    roll, pitch, yaw = _euler(quat)
+    controller = next(g_.controller for g_ in plant.groups_of(i))
+    return Trace(
+        t=(np.arange(n) * cfg.record_every + 1) * cfg.control_dt,
+        pos=qpos[:, 0:3].copy(),
+        quat=quat.copy(),
+        roll=roll,
+        pitch=pitch,
+        yaw=yaw,
+        a_z=sd[:, plant._i_cog_acc] - g,
+        zs_dot=sensed[:, 0].copy(),
+        zs_ddot=sensed[:, 1] - g,
+        zu_dot=sensed[:, 2].copy(),
+        zu_ddot=sensed[:, 3] - g,
+        stroke=-qpos[:, plant._q_susp],
+        stroke_dot=-qvel[:, plant._v_susp],
+        f_c=ctrl[:, plant._a_damper].copy(),
+        f_z=f_z,
+        liftoff=f_z < cfg.liftoff_fraction * info.f_z0,
+        mode=rec.mode[:n, i].copy(),
+        f_est=rec.f_est[:n, i].astype(float),
+        wheel_angle=qpos[:, spin] * (info.probe_radius / info.wheel_radius),
+        speed=qvel[:, 0].copy(),
+        lateral=qpos[:, 1].copy(),
+        motor_torque=ctrl[:, plant._a_motor].copy(),
+        steer=qpos[:, steer].copy(),
+        scored=_scored_rows(qpos[:, 0], info, plant.road),
+        dt=dt,
+        mode_names=controller.mode_names,
+    )
+
+
+def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
+    """KPIs over the scored rows: comfort at the CoG, σ_Fz and e_c per wheel and averaged."""
+    tr = run.trace
+    sl = tr.scored
+    n = len(range(*sl.indices(tr.t.size)))
+    if run.error is not None or n < 2:
+        return {}
+    fs = 1.0 / tr.dt
+    out = kpi.ride_comfort(tr.a_z[sl], fs, weighting)
+    sig = kpi.sigma_fz(tr.f_z[sl], run.info.f_z0)
+    eff = kpi.control_effort(tr.f_c[sl])
+    target = run.speed_kmh / 3.6
+    speed = tr.speed[sl]
+    # the driver's speed: 1 s moving average (an impact dips the speed for a few ms)
+    window = max(1, min(speed.size, int(round(1.0 / tr.dt))))
+    held = np.convolve(speed, np.ones(window) / window, mode="valid")
+    out.update(
+        sigma_fz=sig.mean,
+        e_c=eff.mean,
+        sim_time_s=float(n * tr.dt),
+        speed_mean_kmh=float(np.mean(speed) * 3.6),
+        speed_max_error_kmh=float(np.max(np.abs(speed - target)) * 3.6),
+        speed_max_error_1s_kmh=float(np.max(np.abs(held - target)) * 3.6),
+        lateral_max_m=float(np.max(np.abs(tr.lateral[sl]))),
+        wall_time_s=run.wall_time_s,
+    )
+    for c, s, e, lo in zip(CORNERS, sig.per_wheel, eff.per_wheel, tr.liftoff[sl].mean(axis=0),
+                           strict=True):  # fmt: skip
+        out[f"sigma_fz_{c}"] = float(s)
+        out[f"e_c_{c}"] = float(e)
+        out[f"liftoff_{c}"] = float(lo)
+    return out

@@ -1,0 +1,273 @@
+"""The full IWM car: load ``models/iwm_car.xml``, make its variants, attach a road, read it back.
+
+The MJCF file is the one source of truth for the car's parameters. This module
+
+- makes the conventional variant (56 kg unsprung per corner, same total mass and CoG) by
+  editing hub and body masses through ``MjSpec``;
+- recomputes the derived numbers of the file — sprung CoG, axle positions, static loads
+  and every ``springref`` — from the masses, stiffnesses and geometry it reads from the
+  spec, so static equilibrium is ``qpos = 0`` for any sweep (a test checks that the
+  literals in the file agree with these for the IWM car);
+- puts the car on a road (:func:`attach_road`): by default each wheel's probe sphere rides
+  on a ground patch that the simulation keeps tangent to the wheel-centre surface
+  ``Road.envelope(R) + R`` (the centre of a rigid wheel of radius R resting on the raw
+  road), with the raw road as a visual heightfield; the alternatives are a probe on a
+  MuJoCo heightfield of ``envelope(R − r_p) + R − r_p`` (exact too, since dilation by B_R
+  is dilation by B_{R−r_p} followed by B_{r_p}, but MuJoCo's sphere–prism collision brakes
+  the car at road speed) and the full-radius reference wheel on the raw road;
+- reads the car back from the compiled model (:class:`CarInfo`) and gives each corner's
+  equivalent quarter car (for the SH/UNS crossovers).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from unsprung.errors import InputError
+from unsprung.quarter_car import QuarterCar
+from unsprung.resources import models_dir
+
+CORNERS = ("fl", "fr", "rl", "rr")
+FRONT = ("fl", "fr")
+VEHICLES = {"iwm": 70.0, "conventional": 56.0}
+#: Active damping c_a of the controllers (thesis Table 3.2), N·s/m.
+C_A = 800.0
+
+
+@dataclass(frozen=True)
+class CarInfo:
+    """The car as compiled: everything Python needs, read back from the model.
+
+    Per-corner arrays are ordered ``fl, fr, rl, rr``. Units SI.
+    """
+
+    vehicle: str
+    total_mass: float
+    sprung_mass: float
+    m_u: np.ndarray  # above the tyre spring, kg
+    m_below: np.ndarray  # below the tyre spring (tread + wheel), kg
+    k_s: np.ndarray
+    c_s: np.ndarray
+    k_t: np.ndarray
+    c_t: np.ndarray
+    corner_x: np.ndarray  # corner positions in the body frame, m
+    corner_y: np.ndarray
+    f_z0: np.ndarray  # static tyre load, N
+    wheel_radius: float
+    probe_radius: float
+    cog_height: float  # sprung CoG above the road at design ride height, m
+    gravity: float
+
+    @property
+    def wheelbase(self) -> float:
+        return float(self.corner_x[0] - self.corner_x[2])
+
+    @property
+    def front_axle_x(self) -> float:
+        """Front axle ahead of the sprung CoG, m."""
+        return float(self.corner_x[0])
+
+    @property
+    def rear_axle_x(self) -> float:
+        """Rear axle behind the sprung CoG (negative), m."""
+        return float(self.corner_x[2])
+
+    def quarter_cars(self, c_a: float = C_A) -> list[QuarterCar]:
+        """Each corner's equivalent quarter car: its static sprung load as m_s."""
+        m_s = (self.f_z0 - (self.m_u + self.m_below) * self.gravity) / self.gravity
+        return [
+            QuarterCar(
+                m_s=float(m_s[i]),
+                m_u=float(self.m_u[i]),
+                k_s=float(self.k_s[i]),
+                c_s=float(self.c_s[i]),
+                k_t=float(self.k_t[i]),
+                c_t=float(self.c_t[i]),
+                c_a=c_a,
+            )  # fmt: skip
+            for i in range(4)
+        ]
+
+
+def _check_vehicle(vehicle: str) -> float:
+    try:
+        return VEHICLES[vehicle]
+    except KeyError:
+        raise InputError(
+            f"unknown vehicle {vehicle!r}; choose one of: {', '.join(VEHICLES)}"
+        ) from None
+
+
+def _below_mass(spec: mujoco.MjSpec, c: str) -> float:
+    return spec.body(f"{c}_tread").mass + spec.body(f"{c}_wheel").mass
+
+
+def car_spec(vehicle: str = "iwm") -> mujoco.MjSpec:
+    """The car's ``MjSpec`` for ``vehicle`` ("iwm" or "conventional"), derived numbers set."""
+    unsprung = _check_vehicle(vehicle)
+    spec = mujoco.MjSpec.from_file(str(models_dir() / "iwm_car.xml"))
+    body = spec.body("chassis")
+    total = body.mass + sum(spec.body(f"{c}_hub").mass + _below_mass(spec, c) for c in CORNERS)
+    # the total CoG's distance behind the front axle, from the file's masses and positions
+    x_f, x_r = spec.body("fl_hub").pos[0], spec.body("rl_hub").pos[0]
+    m_corner = {c: spec.body(f"{c}_hub").mass + _below_mass(spec, c) for c in CORNERS}
+    x_cog = sum(m_corner[c] * spec.body(f"{c}_hub").pos[0] for c in CORNERS) / total
+    a_total = x_f - x_cog  # body origin is the sprung CoG, so this includes it (at x = 0)
+    wheelbase = x_f - x_r
+    for c in CORNERS:
+        spec.body(f"{c}_hub").mass = unsprung - _below_mass(spec, c)
+    body.mass = total - 4 * unsprung
+    set_derived(spec, total, a_total, wheelbase)
+    return spec
+
+
+def set_derived(spec: mujoco.MjSpec, total: float, a_total: float, wheelbase: float) -> None:
+    """Place the axles about the sprung CoG and set every springref for ``qpos = 0`` at rest.
+
+    Parameters
+    ----------
+    total : float
+        Total mass, kg.
+    a_total : float
+        Distance of the total CoG behind the front axle, m.
+    wheelbase : float
+        m.
+    """
+    g = -spec.option.gravity[2]
+    m_s = spec.body("chassis").mass
+    m_corner = {c: spec.body(f"{c}_hub").mass + _below_mass(spec, c) for c in CORNERS}
+    m_u_axle = m_corner["fl"] + m_corner["fr"], m_corner["rl"] + m_corner["rr"]
+    # sprung CoG behind the front axle: total·a = m_s·a_s + m_rear_unsprung·L
+    a_s = (total * a_total - m_u_axle[1] * wheelbase) / m_s
+    b_total = wheelbase - a_total
+    for c in CORNERS:
+        front = c in FRONT
+        x = a_s if front else -(wheelbase - a_s)
+        hub = spec.body(f"{c}_hub")
+        hub.pos[0] = x
+        spec.site(f"{c}_body_site").pos[0] = x
+        f_z0 = total * g * (b_total if front else a_total) / wheelbase / 2
+        sprung_load = f_z0 - m_corner[c] * g
+        susp, tyre = spec.joint(f"{c}_susp"), spec.joint(f"{c}_tyre")
+        susp.springref = -sprung_load / susp.stiffness[0]
+        tyre.springref = -(f_z0 - _below_mass(spec, c) * g) / tyre.stiffness[0]
+
+
+CONTACTS = ("tangent", "hfield-probe", "full-radius")
+
+
+def _add_hfield(spec: mujoco.MjSpec, name: str, road, surface: np.ndarray, collide: bool) -> None:
+    """Add ``surface`` (ny, nx heights over the road's grid) as a heightfield geom."""
+    z_min, z_max = float(surface.min()), float(surface.max())
+    span = max(z_max - z_min, 1e-6)
+    ny, nx = surface.shape
+    hfield = spec.add_hfield()
+    hfield.name = name
+    hfield.nrow, hfield.ncol = ny, nx
+    hfield.size = [0.5 * (road.x[-1] - road.x[0]), 0.5 * (road.y[-1] - road.y[0]), span, 0.5]
+    hfield.userdata = ((surface - z_min) / span).astype(np.float32).ravel().tolist()
+    geom = spec.worldbody.add_geom()
+    geom.name = name
+    geom.type = mujoco.mjtGeom.mjGEOM_HFIELD
+    geom.hfieldname = name
+    geom.pos = [0.5 * (road.x[0] + road.x[-1]), 0.5 * (road.y[0] + road.y[-1]), z_min]
+    geom.contype, geom.conaffinity, geom.group = 0, int(collide), 0
+    geom.rgba = [0.45, 0.45, 0.45, 1.0]
+
+
+def attach_road(spec: mujoco.MjSpec, road, contact: str = "tangent", visual: bool = True) -> None:
+    """Put the car on ``road``.
+
+    Parameters
+    ----------
+    contact : {"tangent", "hfield-probe", "full-radius"}
+        ``tangent`` (default): the probes keep their ground patches, which the simulation
+        moves along the wheel-centre surface ``envelope(R) + R``; the raw road is a visual
+        heightfield. ``hfield-probe``: the probes collide with a MuJoCo heightfield of
+        ``envelope(R − r_p) + R − r_p`` (the first design, kept to measure it).
+        ``full-radius``: the reference — wheels are spheres of radius R (real spin inertia,
+        gear 1) on the raw road heightfield, at full collision cost.
+    visual : bool
+        Add the raw road as a visual heightfield in the ``tangent`` mode.
+    """
+    if contact not in CONTACTS:
+        raise InputError(f"unknown contact {contact!r}; choose one of: {', '.join(CONTACTS)}")
+    radius = spec.geom("fl_wheel_visual").size[0]
+    probe = spec.geom("fl_probe").size[0]
+    if contact == "tangent":
+        if visual:
+            _add_hfield(spec, "road", road, road.z, collide=False)
+        return
+    for c in CORNERS:
+        spec.delete(spec.pair(f"{c}_contact"))
+        spec.delete(spec.body(f"{c}_patch"))
+        spec.geom(f"{c}_probe").contype = 1
+    if contact == "hfield-probe":
+        lift = radius - probe
+        _add_hfield(spec, "road", road, road.envelope(lift) + lift, collide=True)
+        return
+    scale = radius / probe
+    for c in CORNERS:
+        spec.geom(f"{c}_probe").size[0] = radius
+        wheel = spec.body(f"{c}_wheel")
+        wheel.inertia[1] *= scale**2
+        spec.actuator(f"{c}_motor").gear[0] = 1.0
+    _add_hfield(spec, "road", road, road.z, collide=True)
+
+
+def car_info(model: mujoco.MjModel, vehicle: str = "iwm") -> CarInfo:
+    """Read the car back from a compiled model."""
+    g = -float(model.opt.gravity[2])
+
+    def per_corner(fn):
+        return np.array([fn(c) for c in CORNERS], dtype=float)
+
+    def stiffness(name):
+        return per_corner(lambda c: model.joint(f"{c}_{name}").stiffness[0])
+
+    def damping(name):
+        return per_corner(lambda c: model.dof_damping[model.joint(f"{c}_{name}").dofadr[0]])
+
+    m_below = per_corner(
+        lambda c: model.body(f"{c}_tread").mass[0] + model.body(f"{c}_wheel").mass[0]
+    )
+    k_t = stiffness("tyre")
+    tyre_ref = per_corner(lambda c: model.qpos_spring[model.joint(f"{c}_tyre").qposadr[0]])
+    chassis = model.body("chassis")
+    hub_z = model.body("fl_hub").pos[2]
+    radius = float(model.geom("fl_wheel_visual").size[0])
+    probe = model.geom("fl_probe").size[0]
+    return CarInfo(
+        vehicle=vehicle,
+        total_mass=float(model.body_subtreemass[chassis.id]),
+        sprung_mass=float(chassis.mass[0]),
+        m_u=per_corner(lambda c: model.body(f"{c}_hub").mass[0]),
+        m_below=m_below,
+        k_s=stiffness("susp"),
+        c_s=damping("susp"),
+        k_t=k_t,
+        c_t=damping("tyre"),
+        corner_x=per_corner(lambda c: model.body(f"{c}_hub").pos[0]),
+        corner_y=per_corner(lambda c: model.body(f"{c}_hub").pos[1]),
+        f_z0=-k_t * tyre_ref + m_below * g,
+        wheel_radius=radius,
+        probe_radius=float(probe),
+        cog_height=float(radius - hub_z),
+        gravity=g,
+    )
+
+
+def build_car(
+    road=None, vehicle: str = "iwm", timestep: float | None = None, contact: str = "tangent"
+):
+    """Compile the car (on ``road`` if given) and read it back: ``(model, CarInfo)``."""
+    spec = car_spec(vehicle)
+    if timestep is not None:
+        spec.option.timestep = timestep
+    if road is not None:
+        attach_road(spec, road, contact)
+    model = spec.compile()
+    return model, car_info(model, vehicle)
