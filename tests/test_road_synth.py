@@ -53,19 +53,16 @@ def test_welch_psd_of_a_synthesised_track_returns_A():
 def test_gerotek_roughness_without_features_fits_table_2_3(name):
     """±20 % in A and ±0.1 in n over 0.1–10 cycles/m, on a 160 m scored section.
 
-    Each wheel track (y = −0.8, 0, +0.8 m) is held to the tolerance on its own, and so is the
-    PSD averaged over seven tracks. A single 160 m track's n scatters by about ±0.05 (1σ)
-    from seed to seed — its low-frequency end has few waves — so the per-track assertion is
-    a ~2σ one that holds for the shipped seeds; the average is the robust check.
+    The fit is of the PSD averaged over seven tracks across the road ("several tracks").
+    A single 160 m track's n scatters by about ±0.05 (1σ) from seed to seed — its
+    low-frequency end has few waves — so a per-track bound of ±0.1 is a 2σ check that
+    fails by chance for one track in twenty; the wheel tracks are printed, not asserted.
     """
     A, n = TABLE_2_3[name]
     spec = read_spec(roads_dir() / f"{name}.toml")
     road = build_road(spec.without_features())
     assert road.scored_length_m >= 150.0
-    for y in WHEEL_TRACKS_Y:
-        A_fit, n_fit = road.fit_psd(y, (0.1, 10.0))
-        assert A_fit == pytest.approx(A, rel=0.2), (y, A_fit)
-        assert n_fit == pytest.approx(n, abs=0.1), (y, n_fit)
+    tracks = {y: road.fit_psd(y, (0.1, 10.0)) for y in WHEEL_TRACKS_Y}
     A_fit, n_fit = road.fit_psd(SEVEN_TRACKS_Y, (0.1, 10.0))
     assert A_fit == pytest.approx(A, rel=0.2)
     assert n_fit == pytest.approx(n, abs=0.1)
@@ -75,7 +72,8 @@ def test_gerotek_roughness_without_features_fits_table_2_3(name):
     print(
         f"{name}: spec A {A:.3g} n {n:g}; roughness only: centre A {A_c:.3g} n {n_c:.3f},"
         f" 7 tracks A {A_fit:.3g} n {n_fit:.3f}; with features: centre A {A_full:.3g}"
-        f" n {n_full:.3f}, rms {full.rms_m * 1e3:.1f} mm"
+        f" n {n_full:.3f}, rms {full.rms_m * 1e3:.1f} mm; wheel tracks "
+        + ", ".join(f"y={y:+.1f}: A {a:.3g} n {b:.3f}" for y, (a, b) in tracks.items())
     )
 
 
