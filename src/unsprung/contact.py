@@ -52,14 +52,22 @@ class SurfaceGrid:
         return h, slope_x, slope_y
 
 
-def tangent_patches(grid: SurfaceGrid, x, y, probe_radius: float, out=None):
+def tangent_patches(grid: SurfaceGrid, x, y, probe_radius: float, out=None, step_x=None):
     """Plane poses ``(pos (..., 3), quat (..., 4) w-x-y-z)`` for probes centred over (x, y).
 
-    The plane is tangent to the wheel-centre surface at (x, y), moved down by the probe
-    radius along its normal, so a probe resting on it has its centre on the surface.
-    ``out`` may be a pair of preallocated arrays to fill.
+    The plane follows the wheel-centre surface at (x, y), moved down by the probe radius
+    along its normal, so a probe resting on it has its centre on the surface. Its slope
+    along x is the tangent's, or with ``step_x`` (the probe's travel over the coming step,
+    m) the secant's over that travel centred on x: at a kink of the surface (a wheel
+    starting to pivot on a pothole's edge) the secant carries the new slope half a step
+    earlier. ``out`` may be a pair of preallocated arrays to fill.
     """
     h, gx, gy = grid.sample(x, y)
+    if step_x is not None:
+        ahead, _, _ = grid.sample(x + 0.5 * step_x, y)
+        behind, _, _ = grid.sample(x - 0.5 * step_x, y)
+        moving = np.abs(step_x) > 1e-9
+        gx = np.where(moving, (ahead - behind) / np.where(moving, step_x, 1.0), gx)
     shape = np.shape(h)
     pos, quat = out if out is not None else (np.empty((*shape, 3)), np.empty((*shape, 4)))
     nz = 1.0 / np.sqrt(1.0 + gx * gx + gy * gy)

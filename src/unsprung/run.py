@@ -12,9 +12,9 @@ Trace arrays have one row per recorded step (``(n,)`` or ``(n, 4)`` with corners
 - ``f_c`` applied control force (N, after actuator saturation), ``f_z`` tyre load (N),
   ``liftoff`` (tyre load under 2 % of static), ``mode`` (controller mode index, named by
   ``mode_names``), ``f_est`` (estimated vibration frequency, Hz; NaN where none);
-- ``wheel_angle`` real wheel spin angle (rad), ``speed`` forward speed (m/s), ``lateral``
-  offset from the centre line (m), ``motor_torque`` (N·m at the wheel), ``steer`` (rad,
-  front wheels).
+- ``wheel_z`` wheel-centre height (m), ``wheel_angle`` real wheel spin angle (rad),
+  ``speed`` forward speed (m/s), ``lateral`` offset from the centre line (m),
+  ``motor_torque`` (N·m at the wheel), ``steer`` (rad, front wheels).
 
 Accelerations come from the accelerometer sensors of the step before (1 ms earlier than
 the row's time); a pure delay that no metric notices. ``scored`` is the slice of rows from
@@ -52,6 +52,7 @@ class Trace:
     liftoff: np.ndarray
     mode: np.ndarray
     f_est: np.ndarray
+    wheel_z: np.ndarray
     wheel_angle: np.ndarray
     speed: np.ndarray
     lateral: np.ndarray
@@ -133,6 +134,7 @@ def build_trace(plant, i: int) -> Trace:
         liftoff=f_z < cfg.liftoff_fraction * info.f_z0,
         mode=rec.mode[:n, i].copy(),
         f_est=rec.f_est[:n, i].astype(float),
+        wheel_z=sd[:, plant._i_wheel_xy[:, 0] + 2],
         wheel_angle=qpos[:, spin] * (info.probe_radius / info.wheel_radius),
         speed=qvel[:, 0].copy(),
         lateral=qpos[:, 1].copy(),

@@ -43,7 +43,9 @@ from unsprung.run import Run, build_trace, run_kpis
 from unsprung.vehicle import CORNERS, CarInfo, build_car
 
 MAX_SPEED_KMH = 200.0
-ControllerSpec = str | tuple[str, dict]
+#: A controller: a registry name, ``(name, parameter overrides)``, or a callable that builds
+#: a :class:`~unsprung.control.controllers.Controller` from the corners' quarter cars.
+ControllerSpec = str | tuple[str, dict] | Callable
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,7 @@ class SimConfig:
     lateral_damping: float = 0.9
     max_steer_rad: float = 0.1
     lateral_control: bool = True
+    secant_patches: bool = True
     initial_yaw_rad: float = 0.0
     settle_s: float = 2.5
     max_liftoff_s: float = 1.0
@@ -131,6 +134,8 @@ class FullCarPlant:
                   for c in CORNERS]  # fmt: skip
         self._i_sense = np.array([s.adr[0] + 2 for s in sensor])  # z components, 4 × 4
         self._i_cog_acc = model.sensor("body_acc").adr[0] + 2
+        pos = [model.sensor(f"{c}_wheel_pos").adr[0] for c in CORNERS]
+        self._i_wheel_xy = np.array([[a, a + 1] for a in pos])
         self._q_susp = _joint_index(model, "susp", "qposadr")
         self._v_susp = _joint_index(model, "susp", "dofadr")
         self._q_tyre = _joint_index(model, "tyre", "qposadr")
@@ -153,17 +158,21 @@ class FullCarPlant:
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.mocap_quat = self.batch.bind("mocap_quat")
         self._patch = np.array([self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS])
-        pos = [self.model.sensor(f"{c}_wheel_pos").adr[0] for c in CORNERS]
-        self._i_wheel_xy = np.array([[a, a + 1] for a in pos])
         self._patch_out = (np.empty((self.n_sim, 4, 3)), np.empty((self.n_sim, 4, 4)))
 
     def update_patches(self) -> None:
         """Move each ground patch under its probe (see :mod:`unsprung.contact`)."""
         xy = self.sensordata[:, self._i_wheel_xy]  # (n_sim, 4, 2), positions now
         # half a step ahead, where the probe is in the middle of the coming step
-        x = xy[..., 0] + (0.5 * self.cfg.timestep) * self.qvel[:, 0:1]
+        step = self.cfg.timestep * self.qvel[:, 0:1]
+        x = xy[..., 0] + 0.5 * step
         pos, quat = tangent_patches(
-            self._grid, x, xy[..., 1], self.info.probe_radius, self._patch_out
+            self._grid,
+            x,
+            xy[..., 1],
+            self.info.probe_radius,
+            self._patch_out,
+            np.broadcast_to(step, x.shape) if self.cfg.secant_patches else None,
         )
         self.mocap_pos[:, self._patch] = pos
         self.mocap_quat[:, self._patch] = quat
@@ -324,13 +333,12 @@ def _build_controllers(specs: Sequence[ControllerSpec], info: CarInfo) -> list[C
     corners = info.quarter_cars()
     out = []
     for spec in specs:
+        if callable(spec):
+            out.append(spec(corners))
+            continue
         name, params = (spec, {}) if isinstance(spec, str) else spec
         out.append(build_controller(name, corners, **params))
     return out
-
-
-def _spec_name(spec: ControllerSpec) -> str:
-    return spec if isinstance(spec, str) else spec[0]
 
 
 def simulate_batch(
@@ -365,10 +373,11 @@ def simulate_batch(
     run_closed_loop(plant, plant.groups, n_control, progress)
     wall = time.perf_counter() - wall
     runs = []
-    for i, spec in enumerate(controllers):
+    for i in range(len(controllers)):
         trace = build_trace(plant, i)
-        run = Run(road.name, speed_kmh, _spec_name(spec), vehicle, trace, info, plant.errors[i])
+        run = Run(road.name, speed_kmh, ctrls[i].name, vehicle, trace, info, plant.errors[i])
         run.wall_time_s = wall / len(ctrls)
+        run.crossovers_hz = getattr(ctrls[i], "crossovers", None)
         run.kpis = run_kpis(run, road)
         runs.append(run)
     return runs

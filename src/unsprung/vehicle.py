@@ -209,11 +209,11 @@ def attach_road(spec: mujoco.MjSpec, road, contact: str = "tangent", visual: boo
         lift = radius - probe
         _add_hfield(spec, "road", road, road.envelope(lift) + lift, collide=True)
         return
-    scale = radius / probe
+    spin = spec.body("fl_wheel").inertia[1] * (radius / probe) ** 2  # the real 1.3 kg·m²
     for c in CORNERS:
         spec.geom(f"{c}_probe").size[0] = radius
-        wheel = spec.body(f"{c}_wheel")
-        wheel.inertia[1] *= scale**2
+        # a real wheel: spin inertia 1.3 kg·m², about half of it about the other two axes
+        spec.body(f"{c}_wheel").inertia = [0.55 * spin, spin, 0.55 * spin]
         spec.actuator(f"{c}_motor").gear[0] = 1.0
     _add_hfield(spec, "road", road, road.z, collide=True)
 

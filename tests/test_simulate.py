@@ -1,0 +1,133 @@
+"""Full-car runs: driving every Gerotek road, determinism, bad input and divergence."""
+
+import numpy as np
+import pytest
+
+from unsprung.cli import main
+from unsprung.control.controllers import Controller
+from unsprung.errors import InputError, SimulationError
+from unsprung.road import Road, load_road
+from unsprung.simulate import SimConfig, simulate, simulate_batch
+
+GEROTEK = ["gerotek_parallel_corrugations", "gerotek_angled_corrugations", "gerotek_potholes",
+           "gerotek_fatigue"]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def gerotek_runs():
+    out = {}
+    for name in GEROTEK:
+        road = load_road(name)
+        for speed in (10.0, 60.0):
+            out[name, speed] = simulate_batch(road, speed, ["passive", "uns"])
+    return out
+
+
+@pytest.mark.parametrize("name", GEROTEK)
+@pytest.mark.parametrize("speed", [10.0, 60.0])
+def test_driver_holds_speed_and_line_on_every_gerotek_road(gerotek_runs, name, speed):
+    for run in gerotek_runs[name, speed]:
+        assert run.ok, run.error  # no NaN, no MuJoCo warning, no wheel airborne > 1 s
+        k = run.kpis
+        # the driver's speed (1 s average) within ±1 % of the target after the lead-in; an
+        # impact on a pothole edge dips the instantaneous speed briefly (reported, not held)
+        assert k["speed_mean_kmh"] == pytest.approx(speed, rel=0.01)
+        assert k["speed_max_error_1s_kmh"] <= 0.01 * speed
+        assert k["lateral_max_m"] <= 0.25
+        assert k["sim_time_s"] * speed / 3.6 > 150.0  # scored the whole road
+
+
+def test_batch_and_single_runs_are_identical(gerotek_runs):
+    batch = gerotek_runs["gerotek_potholes", 60.0][1]
+    single = simulate("gerotek_potholes", 60.0, "uns")
+    assert single.kpis.keys() == batch.kpis.keys()
+    for key, value in single.kpis.items():
+        if key != "wall_time_s":
+            assert value == batch.kpis[key], key
+    np.testing.assert_array_equal(single.trace.a_z, batch.trace.a_z)
+
+
+def test_kpis_cover_the_scored_section_only(gerotek_runs):
+    run = gerotek_runs["gerotek_fatigue", 60.0][0]
+    tr, info, road = run.trace, run.info, load_road("gerotek_fatigue")
+    sl = tr.scored
+    front = tr.pos[sl, 0] + info.front_axle_x
+    rear = tr.pos[sl, 0] + info.rear_axle_x
+    assert front[0] >= road.scored_start_m and front[0] < road.scored_start_m + 0.05
+    assert rear[-1] <= road.scored_end_m and rear[-1] > road.scored_end_m - 0.05
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["--speed", "0"], "outside"),
+        (["--speed", "-10"], "outside"),
+        (["--speed", "250"], "outside"),
+        (["--speed", "fast"], "not a number"),
+        (["--road", "no_such_road"], "no_such_road"),
+        (["--controller", "skyhook"], "skyhook"),
+        (["--vehicle", "tank"], "tank"),
+    ],
+)
+def test_run_cli_bad_input_is_one_line_exit_2(capsys, argv, needle):
+    base = {"--road": "flat", "--speed": "10", "--controller": "passive"}
+    args = dict(base)
+    args.update(dict(zip(argv[::2], argv[1::2], strict=True)))
+    flat = [a for kv in args.items() for a in kv]
+    assert main(["run", *flat]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
+
+
+def test_api_rejects_bad_speed():
+    with pytest.raises(InputError, match="outside"):
+        simulate("flat", 0.0)
+
+
+class _NotANumber(Controller):
+    name = "nan"
+
+    def force(self, s):
+        return np.full_like(s.zs_dot, np.nan)
+
+
+def _cliff_road(drop_m=0.4, at_m=30.0):
+    """A flat road that steps down by ``drop_m`` at ``at_m`` (over 10 cm)."""
+    x = np.arange(0.0, 60.0001, 0.02)
+    y = np.arange(-2.0, 2.0001, 0.02)
+    profile = -drop_m * np.clip((x - at_m) / 0.1, 0.0, 1.0)
+    z = np.broadcast_to(profile, (y.size, x.size)).copy()
+    return Road("cliff", "a step down", x, y, z, 20.0, 20.0, 50.0)
+
+
+def test_wheel_in_the_air_too_long_is_a_simulation_error():
+    # off a 0.4 m step at 10 m/s the front wheels fly for ~0.3 s; with the limit set to
+    # 0.1 s that is a failure, at 1 s (the default) it is not
+    road = _cliff_road()
+    with pytest.raises(SimulationError, match=r"wheel f[lr] off the ground for over 0.1 s") as info:
+        simulate(road, 36.0, config=SimConfig(max_liftoff_s=0.1))
+    # the car starts with its front axle at 3.8 m (lead-in from 1 m + wheelbase) and meets
+    # the step at 30 m after 2.62 s
+    assert info.value.time_s is not None and 2.62 < info.value.time_s < 3.0
+    assert simulate(road, 36.0).ok
+
+
+def test_nan_force_is_a_simulation_error():
+    with pytest.raises(SimulationError, match="not finite|MuJoCo warning") as info:
+        simulate("flat", 36.0, _NotANumber)
+    assert info.value.time_s is not None
+
+
+def test_leaving_the_road_is_a_simulation_error():
+    cfg = SimConfig(lateral_control=False, initial_yaw_rad=0.05)
+    with pytest.raises(SimulationError, match="left the road") as info:
+        simulate("flat", 36.0, "passive", config=cfg)
+    # at 10 m/s and 0.05 rad the car drifts 0.5 m/s; a wheel reaches the edge after ~2.3 s
+    assert 1.5 < info.value.time_s < 4.0
+
+
+def test_failed_run_in_a_batch_does_not_stop_the_others():
+    runs = simulate_batch("flat", 36.0, ["passive", _NotANumber, "sh"])
+    assert runs[0].ok and runs[2].ok and not runs[1].ok
+    assert "finite" in str(runs[1].error) or "warning" in str(runs[1].error)
+    assert runs[0].kpis and runs[2].kpis and not runs[1].kpis

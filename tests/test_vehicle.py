@@ -1,0 +1,159 @@
+"""The full car against closed forms: statics, natural frequencies, heave response."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from unsprung.full_car_linear import from_car, wheelbase_phasors
+from unsprung.road import Road
+from unsprung.simulate import SimConfig, simulate
+from unsprung.vehicle import CORNERS, build_car, car_info, car_spec
+
+G = 9.81
+
+
+def _settled(model, seconds=2.0):
+    data = mujoco.MjData(model)
+    for _ in range(int(seconds / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    return data
+
+
+def _contact_loads(model, data):
+    loads = dict.fromkeys(CORNERS, 0.0)
+    force = np.zeros(6)
+    for i in range(data.ncon):
+        mujoco.mj_contactForce(model, data, i, force)
+        probe = model.geom(data.contact[i].geom1).name
+        loads[probe[:2]] += force[0]
+    return np.array([loads[c] for c in CORNERS])
+
+
+@pytest.mark.parametrize("vehicle", ["iwm", "conventional"])
+def test_statics_of_table_2_2(vehicle):
+    model, info = build_car(vehicle=vehicle)
+    assert info.total_mass == pytest.approx(1619.96, abs=1e-9)
+    assert info.wheelbase == pytest.approx(2.8, abs=1e-9)
+    unsprung = {"iwm": 70.0, "conventional": 56.0}[vehicle]
+    np.testing.assert_allclose(info.m_u + info.m_below, unsprung)
+    data = _settled(model)
+    loads = _contact_loads(model, data)  # measured contact forces, not our formula
+    # static front share of the tyre loads: CoG 1.725 m ahead of the rear axle of 2.8 m
+    assert (loads[0] + loads[1]) / loads.sum() == pytest.approx(1.725 / 2.8, rel=0.005)
+    np.testing.assert_allclose(loads, info.f_z0, rtol=1e-3)
+    for i, c in enumerate(CORNERS):
+        tyre = model.joint(f"{c}_tyre")
+        compression = data.qpos[tyre.qposadr[0]] - model.qpos_spring[tyre.qposadr[0]]
+        spring_load = loads[i] - info.m_below[i] * G  # the tread and wheel sit below it
+        # static tyre deflection F_z0 / k_t (1 %: the contact itself sinks ~0.06 mm, 0.4 %)
+        assert compression == pytest.approx(spring_load / info.k_t[i], rel=0.01)
+        stroke = data.qpos[model.joint(f"{c}_susp").qposadr[0]]
+        assert abs(stroke) < 1e-4  # suspension at its static design position
+    # design ride height: the sprung CoG 0.55 m above the road (less the contact's sink)
+    assert data.qpos[2] == pytest.approx(info.cog_height, abs=2e-4)
+
+
+def test_file_literals_match_the_derived_numbers():
+    raw = mujoco.MjSpec.from_file(
+        str(__import__("unsprung.resources").resources.models_dir() / "iwm_car.xml")
+    )
+    derived = car_spec("iwm")
+    assert raw.body("chassis").mass == pytest.approx(derived.body("chassis").mass, abs=1e-9)
+    for c in CORNERS:
+        assert raw.body(f"{c}_hub").pos[0] == pytest.approx(
+            derived.body(f"{c}_hub").pos[0], abs=1e-5
+        )
+        for j in ("susp", "tyre"):
+            assert raw.joint(f"{c}_{j}").springref == pytest.approx(
+                derived.joint(f"{c}_{j}").springref, abs=1e-5
+            )
+
+
+def _low_damping_model():
+    spec = car_spec("iwm")
+    for c in CORNERS:
+        spec.joint(f"{c}_susp").damping[0] = 20.0
+        spec.joint(f"{c}_tyre").damping[0] = 0.0
+    model = spec.compile()
+    return model, car_info(model)
+
+
+def _dominant_frequency(x, dt, f_lo, f_hi):
+    """Peak of a Hann-windowed spectrum in [f_lo, f_hi], refined by a parabola (Hz)."""
+    x = (x - x.mean()) * np.hanning(x.size)
+    n = 16 * x.size
+    mag = np.abs(np.fft.rfft(x, n))
+    f = np.fft.rfftfreq(n, dt)
+    band = np.flatnonzero((f >= f_lo) & (f <= f_hi))
+    k = band[np.argmax(mag[band])]
+    a, b, c = np.log(mag[k - 1 : k + 2])
+    return f[k] + 0.5 * (a - c) / (a - 2 * b + c) * (f[1] - f[0])
+
+
+def test_wheel_hop_and_body_bounce_frequencies():
+    model, info = _low_damping_model()
+    data = _settled(model, 1.0)
+    dt = model.opt.timestep
+    n = int(20.0 / dt)
+    # kick the front-left hub (wheel hop) and the front of the body (front bounce)
+    data.qvel[model.joint("fl_susp").dofadr[0]] += 0.05
+    data.qvel[model.joint("rr_susp").dofadr[0]] += 0.05
+    pitch_rate = 0.02 / info.wheelbase  # front corners up 0.02 m/s, rear axle still
+    data.qvel[2] += 0.02 * -info.rear_axle_x / info.wheelbase
+    data.qvel[4] -= pitch_rate
+    hub = {c: model.site(f"{c}_hub_site").id for c in ("fl", "rr")}
+    body = {c: model.site(f"{c}_body_site").id for c in ("fl", "rl")}
+    rec = {k: np.zeros(n) for k in ("fl_hub", "rr_hub", "fl_body", "rl_body")}
+    for k in range(n):
+        mujoco.mj_step(model, data)
+        rec["fl_hub"][k] = data.site_xpos[hub["fl"], 2] - data.site_xpos[body["fl"], 2]
+        rec["rr_hub"][k] = data.site_xpos[hub["rr"], 2]
+        rec["fl_body"][k] = data.site_xpos[body["fl"], 2]
+        rec["rl_body"][k] = data.site_xpos[body["rl"], 2]
+    qcs = info.quarter_cars()
+    for key, i in (("fl_hub", 0), ("rr_hub", 3)):
+        hop = np.sqrt((qcs[i].k_s + qcs[i].k_t) / qcs[i].m_u) / (2 * np.pi)
+        assert _dominant_frequency(rec[key], dt, 6.0, 20.0) == pytest.approx(hop, rel=0.03)
+    # body bounce of each corner, eq. 3.1 on its quarter car; front and rear decouple as the
+    # pitch inertia is close to m_s·a·b (dynamic index 1.03), so each corner keeps its own
+    for key, i in (("fl_body", 0), ("rl_body", 2)):
+        qc = qcs[i]
+        bounce = np.sqrt(qc.k_s * qc.k_t / (qc.k_s + qc.k_t) / qc.m_s) / (2 * np.pi)
+        assert _dominant_frequency(rec[key], dt, 0.5, 4.0) == pytest.approx(bounce, rel=0.03)
+
+
+def _sine_road(wavelength_m, amplitude_m, scored_m=40.0, lead_m=20.0, run_out_m=10.0):
+    dx = 0.02
+    x = np.arange(0.0, lead_m + scored_m + run_out_m + dx / 2, dx)
+    y = np.arange(-2.0, 2.0 + 0.01, 0.02)
+    s = x - lead_m
+    inside = (s >= 0) & (s <= scored_m)
+    profile = np.where(inside, amplitude_m * np.sin(2 * np.pi * s / wavelength_m), 0.0)
+    z = np.broadcast_to(profile, (y.size, x.size)).copy()
+    return Road("sine", "test sine road", x, y, z, lead_m, lead_m, lead_m + scored_m)
+
+
+@pytest.mark.parametrize("f_hz", [1.0, 2.0, 5.0, 10.0])
+def test_heave_response_to_a_sine_road_matches_the_linear_full_car(f_hz):
+    speed = 10.0  # m/s; wavelength v/f: 10, 5, 2 and 1 m
+    amplitude = 0.003 if f_hz < 5 else 0.0015  # small: no lift-off, linear springs
+    road = _sine_road(speed / f_hz, amplitude)
+    run = simulate(road, speed * 3.6, "passive", config=SimConfig(settle_s=1.0))
+    tr = run.trace
+    model, info = build_car()
+    lin = from_car(model, info)
+    q = lin.response(np.array([f_hz]), wheelbase_phasors(info, np.array([f_hz]), speed))[0]
+    expected = (2 * np.pi * f_hz) ** 2 * abs(q[0]) * amplitude  # heave acceleration amplitude
+    # steady state: from 1.5 s after the rear axle is on the sine to the front axle leaving it
+    t_front_in = (road.scored_start_m - (tr.pos[0, 0] + info.front_axle_x)) / speed
+    t0 = t_front_in + info.wheelbase / speed + 1.5
+    t1 = t_front_in + 40.0 / speed
+    periods = int((t1 - t0) * f_hz)
+    sel = (tr.t >= t0) & (tr.t < t0 + periods / f_hz)
+    t = tr.t[sel] - tr.dt  # accelerations are one step old
+    basis = np.column_stack(
+        [np.sin(2 * np.pi * f_hz * t), np.cos(2 * np.pi * f_hz * t), np.ones_like(t)]
+    )
+    coef, *_ = np.linalg.lstsq(basis, tr.a_z[sel], rcond=None)
+    measured = np.hypot(coef[0], coef[1])
+    assert measured == pytest.approx(expected, rel=0.05)
