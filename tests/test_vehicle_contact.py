@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from unsprung.contact import SurfaceGrid, tangent_patches
+from unsprung.contact import SurfaceGrid, patch_normal, write_patches
 from unsprung.road import Road, load_road
 from unsprung.simulate import SimConfig, simulate_batch
 
@@ -68,21 +68,36 @@ def test_drive_reaction_torque_missing_from_the_hub_is_small(pothole_runs):
     assert ratio < 0.1, ratio
 
 
-def test_tangent_patch_is_exact_on_planes_and_smooth_bumps():
+def test_patch_puts_the_probe_centre_on_the_surface():
     x = np.arange(0.0, 4.0, 0.02)
     y = np.arange(-1.0, 1.0001, 0.02)
     xx, yy = np.meshgrid(x, y)
-    plane = SurfaceGrid(x, y, 0.3 + 0.1 * xx - 0.05 * yy)
-    h, gx, gy = plane.sample(np.array([1.234]), np.array([0.111]))
+    # on a plane the bilinear interpolant and the secant are exact
+    grid = SurfaceGrid(x, y, 0.3 + 0.1 * xx - 0.05 * yy)
+    h, gx, gy = grid.sample(np.array([1.234]), np.array([0.111]))
     assert h[0] == pytest.approx(0.3 + 0.1234 - 0.00555, abs=1e-12)
     assert gx[0] == pytest.approx(0.1) and gy[0] == pytest.approx(-0.05)
-    pos, quat = tangent_patches(plane, np.array([1.234]), np.array([0.111]), 0.02)
-    # the probe centre at distance r_p along the normal from the patch point lies on the surface
-    w, qx, qy, _ = quat[0]
-    normal = np.array([2 * (qx * 0 + w * qy), 2 * (qy * 0 - w * qx), 1 - 2 * (qx**2 + qy**2)])
-    centre = pos[0] + 0.02 * normal
-    assert centre[2] == pytest.approx(0.3 + 0.1 * centre[0] - 0.05 * centre[1], abs=1e-12)
-    assert np.linalg.norm(normal) == pytest.approx(1.0)
-    assert normal @ np.array([-0.1, 0.05, 1.0]) / np.linalg.norm(
-        [-0.1, 0.05, 1.0]
-    ) == pytest.approx(1.0)
+    pos, quat = np.zeros((1, 1, 3)), np.zeros((1, 1, 4))
+    write_patches(grid, np.array([[1.234]]), np.array([[0.111]]), np.array([[0.0167]]), 0.02,
+                  pos, quat)  # fmt: skip
+    normal = patch_normal(quat)[0, 0]
+    np.testing.assert_allclose(
+        normal, np.array([-0.1, 0.05, 1.0]) / np.linalg.norm([-0.1, 0.05, 1])
+    )
+    # a probe resting on the plane at any (x, y) has its centre on the surface
+    for px, py in ((1.2, 0.1), (1.3, -0.2)):
+        plane_z = (
+            pos[0, 0, 2]
+            - (normal[0] * (px - pos[0, 0, 0]) + normal[1] * (py - pos[0, 0, 1])) / normal[2]
+        )
+        centre_z = plane_z + 0.02 / normal[2]
+        assert centre_z == pytest.approx(0.3 + 0.1 * px - 0.05 * py, abs=1e-12)
+    # over a crest of radius R, a probe on the secant plane sits mid-step at most κ·d²/8 under
+    # the surface (plus the bilinear grid's own error, ≤ κ·dx²/8 = 0.16 mm at 2 cm)
+    radius, d = 0.31, 0.0167
+    dome = SurfaceGrid(x, y, np.sqrt(np.maximum(radius**2 - (xx - 2.0) ** 2, 0.0)))
+    write_patches(dome, np.array([[2.0 - d / 2]]), np.array([[0.0]]), np.array([[d]]), 0.02,
+                  pos, quat)  # fmt: skip
+    normal = patch_normal(quat)[0, 0]
+    centre_mid = pos[0, 0, 2] + 0.02 / normal[2]  # probe centre above the patch point (x = 2)
+    assert 0.0 <= radius - centre_mid < d**2 / (8 * radius) + 0.02**2 / (8 * radius) + 1e-9

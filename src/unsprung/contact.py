@@ -1,86 +1,101 @@
-"""Ground patches: the tangent planes the wheel probes ride on (the default tyre contact).
+"""Ground patches: the planes the wheel probes ride on (the default tyre contact).
 
 Each wheel's probe sphere (radius ``r_p``, centred on the axle) touches only its own plane.
-Before every physics step the plane is put tangent to the *wheel-centre surface*
+Before every physics step the plane is put on the *wheel-centre surface*
 ``C(x, y) = Road.envelope(R)(x, y) + R`` — where the centre of a rigid wheel of radius R
-resting on the raw road is — at the probe's position half a step ahead, and lowered by
-``r_p`` along the normal. A sphere on a plane has its centre on the plane's r_p-offset, so
-the wheel centre rides on C's tangent plane: exact to first order, with a height error of
-``κ (v dt / 2)² / 2`` within a step (κ the curvature of C, at least 1/R at convex crests:
-≤ 0.1 mm at 60 km/h, 3 µm at 10 km/h). C is interpolated bilinearly between grid points.
+resting on the raw road is — lowered by ``r_p`` along its normal: a sphere on a plane has
+its centre on the plane's r_p-offset, so the wheel centre rides on the plane through C.
+
+The plane is C's *secant* along the probe's travel over the coming step (from its position
+x to x + v·dt), tangent across the road: it passes through C at both ends of the step, so
+the wheel centre is exact at every step boundary, within ``κ (v dt)² / 8`` between them
+(κ the curvature of C, at most 1/R at a convex crest: 0.1 mm at 60 km/h, 3 µm at 10 km/h),
+and where C has a kink — a wheel starting to pivot on a pothole's edge — the secant takes
+the new slope during the step in which the kink lies, not a step late. C is interpolated
+bilinearly between its grid points.
+
+This runs every physics step in Python, so it is written for few numpy calls: the bilinear
+coefficients of every cell are precomputed (``c0 + c1·fx + c2·fy + c3·fx·fy``), one gather
+per step fetches them, and the plane's orientation is written as the unnormalised
+quaternion ``(|N| + 1, g_y, −g_x, 0)`` of the normal ``N = (−g_x, −g_y, 1)`` (MuJoCo
+normalises mocap quaternions where it uses them).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+#: Shortest travel the secant is taken over, m (below it, the tangent to 1e-4 m).
+MIN_SECANT_M = 1e-4
+
 
 class SurfaceGrid:
     """A height grid ``h[iy, ix]`` over uniform axes, with bilinear height and slope."""
 
     def __init__(self, x: np.ndarray, y: np.ndarray, h: np.ndarray):
+        h = np.asarray(h, dtype=float)
         self.x0, self.y0 = float(x[0]), float(y[0])
         self.dx, self.dy = float(x[1] - x[0]), float(y[1] - y[0])
         self.nx, self.ny = x.size, y.size
-        self.h = np.ascontiguousarray(h, dtype=float)
-        self._flat = self.h.ravel()
+        z00, z10 = h[:-1, :-1], h[:-1, 1:]
+        z01, z11 = h[1:, :-1], h[1:, 1:]
+        coef = np.stack([z00, z10 - z00, z01 - z00, z11 - z10 - z01 + z00], axis=-1)
+        self.coef = coef.reshape(-1, 4)  # per cell: c0, c1 (x), c2 (y), c3 (xy)
+        # largest in-grid coordinates, just inside the last cell so truncation stays in it
+        self._u_max = self.nx - 1 - 1e-9
+        self._v_max = self.ny - 1 - 1e-9
 
-    def sample(self, x: np.ndarray, y: np.ndarray):
+    def _cells(self, x, y):
+        u = np.minimum(np.maximum((x - self.x0) * (1.0 / self.dx), 0.0), self._u_max)
+        v = np.minimum(np.maximum((y - self.y0) * (1.0 / self.dy), 0.0), self._v_max)
+        ix = u.astype(np.intp)  # u ≥ 0: truncation is floor
+        iy = v.astype(np.intp)
+        c = self.coef[iy * (self.nx - 1) + ix]
+        return c, u - ix, v - iy
+
+    def sample(self, x, y):
         """Height and slopes ``(h, ∂h/∂x, ∂h/∂y)`` of the bilinear interpolant at ``(x, y)``.
 
         Points outside the grid take the nearest edge cell's values.
         """
-        u = np.minimum(np.maximum((x - self.x0) / self.dx, 0.0), self.nx - 1.0)
-        v = np.minimum(np.maximum((y - self.y0) / self.dy, 0.0), self.ny - 1.0)
-        ix = np.minimum(u.astype(np.intp), self.nx - 2)  # u ≥ 0: truncation is floor
-        iy = np.minimum(v.astype(np.intp), self.ny - 2)
-        fx = u - ix
-        fy = v - iy
-        k = iy * self.nx + ix
-        flat = self._flat
-        z00 = flat[k]
-        z10 = flat[k + 1]
-        z01 = flat[k + self.nx]
-        z11 = flat[k + (self.nx + 1)]
-        d0 = z10 - z00
-        d1 = z11 - z01
-        a = z00 + d0 * fx
-        b = z01 + d1 * fx
-        h = a + (b - a) * fy
-        slope_x = (d0 + (d1 - d0) * fy) / self.dx
-        slope_y = (b - a) / self.dy
-        return h, slope_x, slope_y
+        c, fx, fy = self._cells(np.asarray(x, float), np.asarray(y, float))
+        c0, c1, c2, c3 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
+        slope_x = c1 + c3 * fy
+        h = c0 + c2 * fy + slope_x * fx
+        return h, slope_x / self.dx, (c2 + c3 * fx) / self.dy
 
 
-def tangent_patches(grid: SurfaceGrid, x, y, probe_radius: float, out=None, step_x=None):
-    """Plane poses ``(pos (..., 3), quat (..., 4) w-x-y-z)`` for probes centred over (x, y).
+def write_patches(grid: SurfaceGrid, x, y, travel, probe_radius: float, pos, quat) -> None:
+    """Put each probe's plane on the secant of C over its coming step (module docstring).
 
-    The plane follows the wheel-centre surface at (x, y), moved down by the probe radius
-    along its normal, so a probe resting on it has its centre on the surface. Its slope
-    along x is the tangent's, or with ``step_x`` (the probe's travel over the coming step,
-    m) the secant's over that travel centred on x: at a kink of the surface (a wheel
-    starting to pivot on a pothole's edge) the secant carries the new slope half a step
-    earlier. ``out`` may be a pair of preallocated arrays to fill.
+    Parameters
+    ----------
+    x, y : ndarray, shape (n_sim, n_probe)
+        Probe centres now, m.
+    travel : ndarray, broadcastable to x
+        Travel along x over the coming step, m (v·dt).
+    pos, quat : ndarray, shapes (n_sim, n_probe, 3) and (n_sim, n_probe, 4)
+        Mocap position and orientation to write (w, x, y, z).
     """
-    h, gx, gy = grid.sample(x, y)
-    if step_x is not None:
-        ahead, _, _ = grid.sample(x + 0.5 * step_x, y)
-        behind, _, _ = grid.sample(x - 0.5 * step_x, y)
-        moving = np.abs(step_x) > 1e-9
-        gx = np.where(moving, (ahead - behind) / np.where(moving, step_x, 1.0), gx)
-    shape = np.shape(h)
-    pos, quat = out if out is not None else (np.empty((*shape, 3)), np.empty((*shape, 4)))
-    nz = 1.0 / np.sqrt(1.0 + gx * gx + gy * gy)
-    nx = -gx * nz
-    ny = -gy * nz
-    pos[..., 0] = x - probe_radius * nx
-    pos[..., 1] = y - probe_radius * ny
-    pos[..., 2] = h - probe_radius * nz
-    # the rotation taking z to n: axis z × n = (−n_y, n_x, 0), half-angle form
-    w = 1.0 + nz
-    inv = 1.0 / np.sqrt(w * w + nx * nx + ny * ny)
-    quat[..., 0] = w * inv
-    quat[..., 1] = -ny * inv
-    quat[..., 2] = nx * inv
-    quat[..., 3] = 0.0
-    return pos, quat
+    d = np.maximum(travel, MIN_SECANT_M)
+    ends = np.stack((x, x + d), axis=-1)  # (n_sim, n_probe, 2)
+    c, fx, fy = grid._cells(ends, y[..., None])
+    c0, c1, c2, c3 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
+    h = c0 + c2 * fy + (c1 + c3 * fy) * fx
+    g_x = (h[..., 1] - h[..., 0]) / d
+    g_y = ((c2 + c3 * fx) * (0.5 / grid.dy)).sum(axis=-1)
+    norm = np.sqrt(1.0 + g_x * g_x + g_y * g_y)
+    pos[..., 0] = x + 0.5 * d
+    pos[..., 1] = y
+    # the plane r_p below C along its normal is r_p·|N| below C vertically
+    pos[..., 2] = 0.5 * (h[..., 0] + h[..., 1]) - probe_radius * norm
+    quat[..., 0] = norm + 1.0
+    quat[..., 1] = g_y
+    quat[..., 2] = -g_x
+
+
+def patch_normal(quat: np.ndarray) -> np.ndarray:
+    """Unit normal (world frame) of a plane with orientation ``quat`` (w, x, y, z)."""
+    q = quat / np.linalg.norm(quat, axis=-1, keepdims=True)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    return np.stack((2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)), axis=-1)

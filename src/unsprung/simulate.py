@@ -33,7 +33,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from unsprung.contact import SurfaceGrid, tangent_patches
+from unsprung.contact import SurfaceGrid, write_patches
 from unsprung.control.controllers import Controller
 from unsprung.control.registry import build_controller
 from unsprung.control.state import CornerState
@@ -64,7 +64,6 @@ class SimConfig:
     lateral_damping: float = 0.9
     max_steer_rad: float = 0.1
     lateral_control: bool = True
-    secant_patches: bool = True
     initial_yaw_rad: float = 0.0
     settle_s: float = 2.5
     max_liftoff_s: float = 1.0
@@ -157,25 +156,16 @@ class FullCarPlant:
         self._grid = SurfaceGrid(road.x, road.y, centre)
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.mocap_quat = self.batch.bind("mocap_quat")
-        self._patch = np.array([self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS])
-        self._patch_out = (np.empty((self.n_sim, 4, 3)), np.empty((self.n_sim, 4, 4)))
+        patch = [self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS]
+        if patch != [0, 1, 2, 3]:
+            raise ValueError(f"the ground patches must be the first four mocap bodies, got {patch}")
 
     def update_patches(self) -> None:
         """Move each ground patch under its probe (see :mod:`unsprung.contact`)."""
         xy = self.sensordata[:, self._i_wheel_xy]  # (n_sim, 4, 2), positions now
-        # half a step ahead, where the probe is in the middle of the coming step
-        step = self.cfg.timestep * self.qvel[:, 0:1]
-        x = xy[..., 0] + 0.5 * step
-        pos, quat = tangent_patches(
-            self._grid,
-            x,
-            xy[..., 1],
-            self.info.probe_radius,
-            self._patch_out,
-            np.broadcast_to(step, x.shape) if self.cfg.secant_patches else None,
-        )
-        self.mocap_pos[:, self._patch] = pos
-        self.mocap_quat[:, self._patch] = quat
+        travel = self.cfg.timestep * self.qvel[:, 0:1]
+        write_patches(self._grid, xy[..., 0], xy[..., 1], travel, self.info.probe_radius,
+                      self.mocap_pos, self.mocap_quat)  # fmt: skip
 
     def _lateral_gains(self) -> None:
         # kinematic bicycle: ÿ = (v²/L) δ; δ = −k_y y − k_ψ ψ gives ω_n² = k_y v²/L and
