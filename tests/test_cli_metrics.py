@@ -41,8 +41,15 @@ def test_sine_against_continuous_wv_reference(tmp_path, capsys):
     assert result["vdv_v"] == pytest.approx(vdv_ref, rel=0.01)
     assert result["aw_v"] == pytest.approx(np.sqrt(np.mean(y**2)), rel=0.01)
     assert set(result) == {
-        "a_peak", "vdv_v", "vdv_ms", "msdv", "aw_v", "duration_s", "fs_hz", "weighting"
-    }  # fmt: skip
+        "a_peak",
+        "vdv_v",
+        "vdv_ms",
+        "msdv",
+        "aw_v",
+        "duration_s",
+        "fs_hz",
+        "weighting",
+    }
     assert result["fs_hz"] == pytest.approx(1000.0)
     assert result["duration_s"] == pytest.approx(10.0)
     assert result["a_peak"] == pytest.approx(1.0, abs=1e-6)

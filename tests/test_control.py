@@ -14,10 +14,23 @@ from unsprung.qc_rig import simulate_quarter_car
 from unsprung.quarter_car import IWM
 
 ALL_NAMES = [
-    "passive", "sh", "gh", "hybrid", "uns", "lqr", "frs", "stft", "sa-sh-2state",
-    "sa-sh-linear", "sa-sh-add", "sa-gh-2state", "sa-gh-linear", "sa-gh-add", "sa-hybrid",
+    "passive",
+    "sh",
+    "gh",
+    "hybrid",
+    "uns",
+    "lqr",
+    "frs",
+    "stft",
+    "sa-sh-2state",
+    "sa-sh-linear",
+    "sa-sh-add",
+    "sa-gh-2state",
+    "sa-gh-linear",
+    "sa-gh-add",
+    "sa-hybrid",
     "sa-mixed-sh-add",
-]  # fmt: skip
+]
 
 
 def test_registry_has_every_cli_name():
@@ -83,8 +96,9 @@ corner = arrays(
 @given(st.sampled_from(SEMI_ACTIVE), corner, corner, corner, corner)
 def test_semi_active_laws_never_add_energy(name, zs_dot, zs_ddot, zu_dot, zu_ddot):
     stroke_dot = zs_dot - zu_dot
-    s = CornerState(zs_dot, zs_ddot, zu_dot, zu_ddot, np.zeros_like(zs_dot), stroke_dot,
-                    np.zeros_like(zs_dot))  # fmt: skip
+    s = CornerState(
+        zs_dot, zs_ddot, zu_dot, zu_ddot, np.zeros_like(zs_dot), stroke_dot, np.zeros_like(zs_dot)
+    )
     ctrl = build_controller(name, [IWM])
     ctrl.reset(len(zs_dot), 1e-3)
     f = ctrl(s)

@@ -9,8 +9,12 @@ from unsprung.errors import InputError, SimulationError
 from unsprung.road import Road, load_road
 from unsprung.simulate import SimConfig, simulate, simulate_batch
 
-GEROTEK = ["gerotek_parallel_corrugations", "gerotek_angled_corrugations", "gerotek_potholes",
-           "gerotek_fatigue"]  # fmt: skip
+GEROTEK = [
+    "gerotek_parallel_corrugations",
+    "gerotek_angled_corrugations",
+    "gerotek_potholes",
+    "gerotek_fatigue",
+]
 
 
 @pytest.fixture(scope="module")

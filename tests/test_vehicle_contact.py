@@ -4,24 +4,8 @@ import numpy as np
 import pytest
 
 from unsprung.contact import SurfaceGrid, patch_normal, write_patches
-from unsprung.road import Road, load_road
+from unsprung.road import load_road
 from unsprung.simulate import SimConfig, simulate_batch
-
-
-def _window(road: Road, x0: float, length: float, lead=12.0, run_out=6.0, taper=2.0) -> Road:
-    """A piece of ``road`` (from x0, scored-section coordinates) between flat ends."""
-    dx = road.dx
-    i0 = int(round((road.scored_start_m + x0) / dx))
-    piece = road.z[:, i0 : i0 + int(round(length / dx)) + 1].copy()
-    n_t = int(round(taper / dx))
-    ramp = 0.5 * (1 - np.cos(np.pi * np.arange(n_t) / n_t))
-    piece[:, :n_t] *= ramp
-    piece[:, -n_t:] *= ramp[::-1]
-    n_lead, n_out = int(round(lead / dx)), int(round(run_out / dx))
-    z = np.hstack([np.zeros((road.y.size, n_lead)), piece, np.zeros((road.y.size, n_out))])
-    x = np.arange(z.shape[1]) * dx
-    return Road("potholes-window", "window of gerotek_potholes", x, road.y, z, lead, lead,
-                lead + length)  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +15,7 @@ def pothole_runs():
     # road heightfield — runs at a 0.25 ms step: at 1 ms it is not converged (it differs
     # from itself at 0.25 ms by 1.1–1.8 mm RMS, sinking 0.5–0.8 mm deeper on average), so
     # it could not referee a 1 mm bound. Our car runs at its default 1 ms.
-    road = _window(load_road("gerotek_potholes"), 36.0, 16.0)
+    road = load_road("gerotek_potholes").window(36.0, 16.0)
     (tangent,) = simulate_batch(road, 10.0, ["passive"], config=SimConfig(settle_s=1.0))
     fine = SimConfig(settle_s=1.0, timestep=2.5e-4, driver_every=40, check_every=400)
     (full,) = simulate_batch(road, 10.0, ["passive"], config=fine, contact="full-radius")
@@ -78,8 +62,9 @@ def test_patch_puts_the_probe_centre_on_the_surface():
     assert h[0] == pytest.approx(0.3 + 0.1234 - 0.00555, abs=1e-12)
     assert gx[0] == pytest.approx(0.1) and gy[0] == pytest.approx(-0.05)
     pos, quat = np.zeros((1, 1, 3)), np.zeros((1, 1, 4))
-    write_patches(grid, np.array([[1.234]]), np.array([[0.111]]), np.array([[0.0167]]), 0.02,
-                  pos, quat)  # fmt: skip
+    write_patches(
+        grid, np.array([[1.234]]), np.array([[0.111]]), np.array([[0.0167]]), 0.02, pos, quat
+    )
     normal = patch_normal(quat)[0, 0]
     np.testing.assert_allclose(
         normal, np.array([-0.1, 0.05, 1.0]) / np.linalg.norm([-0.1, 0.05, 1])
@@ -96,8 +81,9 @@ def test_patch_puts_the_probe_centre_on_the_surface():
     # the surface (plus the bilinear grid's own error, ≤ κ·dx²/8 = 0.16 mm at 2 cm)
     radius, d = 0.31, 0.0167
     dome = SurfaceGrid(x, y, np.sqrt(np.maximum(radius**2 - (xx - 2.0) ** 2, 0.0)))
-    write_patches(dome, np.array([[2.0 - d / 2]]), np.array([[0.0]]), np.array([[d]]), 0.02,
-                  pos, quat)  # fmt: skip
+    write_patches(
+        dome, np.array([[2.0 - d / 2]]), np.array([[0.0]]), np.array([[d]]), 0.02, pos, quat
+    )
     normal = patch_normal(quat)[0, 0]
     centre_mid = pos[0, 0, 2] + 0.02 / normal[2]  # probe centre above the patch point (x = 2)
     assert 0.0 <= radius - centre_mid < d**2 / (8 * radius) + 0.02**2 / (8 * radius) + 1e-9

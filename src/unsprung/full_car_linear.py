@@ -135,8 +135,9 @@ def simulate_uns(
         out[N_DOF:] += b_r @ z_r(time) + b_v @ zr_dot(time)
         return out
 
-    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), np.zeros(2 * N_DOF), t_eval=t,
-                              max_step=max_step, rtol=1e-6, atol=1e-9)  # fmt: skip
+    sol = integrate.solve_ivp(
+        rhs, (t[0], t[-1]), np.zeros(2 * N_DOF), t_eval=t, max_step=max_step, rtol=1e-6, atol=1e-9
+    )
     x = sol.y.T
     acc = x @ a[N_DOF].T + np.array([b_r[0] @ z_r(ti) + b_v[0] @ zr_dot(ti) for ti in t])
     return acc

@@ -35,6 +35,7 @@ from unsprung.qc_frf import RESPONSES, analytic_response, default_grid, rig_resp
 from unsprung.qc_rig import qc_kpis, simulate_quarter_car
 from unsprung.quarter_car import CONVENTIONAL, IWM, crossovers_hz, resonances_hz
 from unsprung.tables import markdown_table
+from unsprung.thesis_data import QUARTER_CAR
 
 BAND_COMFORT = (1.0, 20.0)
 BAND_ROAD_HOLDING = (1.0, 30.0)
@@ -64,31 +65,50 @@ PASSIVE = Variant("passive (nominal)", "passive")
 GROUPS = {
     "fig_3_4_semi_active_skyhook": (
         "Semi-active Skyhook (thesis Fig. 3.4)",
-        [PASSIVE, Variant("2-state", "sa-sh-2state"), Variant("linear α=0.5", "sa-sh-linear"),
-         Variant("ADD", "sa-sh-add"), Variant("mixed SH-ADD", "sa-mixed-sh-add")],
+        [
+            PASSIVE,
+            Variant("2-state", "sa-sh-2state"),
+            Variant("linear α=0.5", "sa-sh-linear"),
+            Variant("ADD", "sa-sh-add"),
+            Variant("mixed SH-ADD", "sa-mixed-sh-add"),
+        ],
     ),
     "fig_3_7_semi_active_groundhook": (
         "Semi-active Groundhook (thesis Fig. 3.7)",
-        [PASSIVE, Variant("2-state", "sa-gh-2state"), Variant("linear α=0.5", "sa-gh-linear"),
-         Variant("ADD", "sa-gh-add")],
+        [
+            PASSIVE,
+            Variant("2-state", "sa-gh-2state"),
+            Variant("linear α=0.5", "sa-gh-linear"),
+            Variant("ADD", "sa-gh-add"),
+        ],
     ),
     "fig_3_10_semi_active_hybrid": (
         "Semi-active hybrid (thesis Fig. 3.10)",
         [PASSIVE] + [Variant(f"α={a}", "sa-hybrid", (("alpha", a),)) for a in (0.2, 0.5, 0.8)],
     ),
-    "fig_3_12_lqr": ("LQR (thesis Fig. 3.12, here to road displacement)",
-                     [PASSIVE, Variant("LQR", "lqr")]),
+    "fig_3_12_lqr": (
+        "LQR (thesis Fig. 3.12, here to road displacement)",
+        [PASSIVE, Variant("LQR", "lqr")],
+    ),
     "fig_3_13_active": (
         "Active laws (thesis Fig. 3.13)",
-        [PASSIVE, Variant("SH", "sh"), Variant("GH", "gh"), Variant("hybrid α=0.5", "hybrid"),
-         Variant("UNS", "uns")],
+        [
+            PASSIVE,
+            Variant("SH", "sh"),
+            Variant("GH", "gh"),
+            Variant("hybrid α=0.5", "hybrid"),
+            Variant("UNS", "uns"),
+        ],
     ),
-    "fig_5_2_frs": ("FRS mixed model (thesis Fig. 5.2)",
-                    [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"), Variant("FRS", "frs")]),
-    "fig_5_4_stft": ("STFT mixed model (thesis Fig. 5.4)",
-                     [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"),
-                      Variant("STFT", "stft")]),
-}  # fmt: skip
+    "fig_5_2_frs": (
+        "FRS mixed model (thesis Fig. 5.2)",
+        [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"), Variant("FRS", "frs")],
+    ),
+    "fig_5_4_stft": (
+        "STFT mixed model (thesis Fig. 5.4)",
+        [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"), Variant("STFT", "stft")],
+    ),
+}
 PLANES = {
     "plane_3_5_semi_active_skyhook": "fig_3_4_semi_active_skyhook",
     "plane_3_8_semi_active_groundhook": "fig_3_7_semi_active_groundhook",
@@ -97,26 +117,16 @@ PLANES = {
     "plane_5_3_frs": "fig_5_2_frs",
     "plane_5_5_stft": "fig_5_4_stft",
 }
-TIME_ROWS = [Variant("FRS", "frs"), Variant("STFT", "stft"), Variant("SH", "sh"),
-             Variant("UNS", "uns"), Variant("Nominal", "passive")]  # fmt: skip
+TIME_ROWS = [
+    Variant("FRS", "frs"),
+    Variant("STFT", "stft"),
+    Variant("SH", "sh"),
+    Variant("UNS", "uns"),
+    Variant("Nominal", "passive"),
+]
 TIME_KEYS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz_n", "e_c")
 #: Thesis Tables 5.1 and 5.2 (σ_Fz printed in N), rows FRS, STFT, SH, UNS, Nominal.
-THESIS_TABLES = {
-    "bump": {
-        "FRS": (3.279, 1.096, 0.1196, 281.672, 1004.356),
-        "STFT": (3.189, 1.120, 0.1157, 236.623, 909.037),
-        "SH": (3.134, 1.118, 0.1158, 236.555, 908.528),
-        "UNS": (3.554, 1.242, 0.1227, 342.081, 592.429),
-        "Nominal": (3.621, 1.349, 0.1248, 309.246, None),
-    },
-    "random": {
-        "FRS": (9.846, 7.794, 0.0362, 7278.115, 5987.959),
-        "STFT": (9.488, 9.092, 0.0414, 6055.839, 3970.640),
-        "SH": (9.648, 9.436, 0.0391, 4814.503, 4122.941),
-        "UNS": (7.520, 8.291, 0.0393, 7745.674, 2437.192),
-        "Nominal": (9.778, 9.490, 0.0423, 4818.313, None),
-    },
-}
+THESIS_TABLES = QUARTER_CAR
 
 
 def _all_variants() -> list[Variant]:
@@ -296,23 +306,36 @@ def run_study(out: str | Path, progress=print) -> dict:
     crossovers = crossovers_hz(IWM)
     conv = analytic_response("passive", f_hz, CONVENTIONAL)
     iwm = analytic[PASSIVE]
-    write_bytes(out / "fig_2_2_iwm_vs_conventional.png", plot_four_panel(
-        "Effect of IWM design (thesis Fig. 2.2)", f_hz,
-        [("conventional (Table 2.1)", conv), ("IWM (Table 3.1)", iwm)]))  # fmt: skip
+    write_bytes(
+        out / "fig_2_2_iwm_vs_conventional.png",
+        plot_four_panel(
+            "Effect of IWM design (thesis Fig. 2.2)",
+            f_hz,
+            [("conventional (Table 2.1)", conv), ("IWM (Table 3.1)", iwm)],
+        ),
+    )
     frf_rows = list(_frf_rows(f_hz, [("conventional passive, analytic", conv)]))
     for stem, (title, group) in GROUPS.items():
         curves = [(v.label, rig[v]) for v in group]
-        write_bytes(out / f"{stem}.png", plot_four_panel(
-            title, f_hz, curves, [(v.label, analytic[v]) for v in group]))  # fmt: skip
+        write_bytes(
+            out / f"{stem}.png",
+            plot_four_panel(title, f_hz, curves, [(v.label, analytic[v]) for v in group]),
+        )
     for v in variants:
         frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], rig", rig[v])]))
         if analytic[v] is not None:
             frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], analytic", analytic[v])]))
     sh, uns = Variant("SH", "sh"), Variant("UNS", "uns")
-    write_bytes(out / "fig_4_1_sh_vs_uns.png", plot_four_panel(
-        "Active SH vs UNS with the crossovers f1, f2, f3 (thesis Fig. 4.1)", f_hz,
-        [("SH", rig[sh]), ("UNS", rig[uns])], [("SH", analytic[sh]), ("UNS", analytic[uns])],
-        crossovers))  # fmt: skip
+    write_bytes(
+        out / "fig_4_1_sh_vs_uns.png",
+        plot_four_panel(
+            "Active SH vs UNS with the crossovers f1, f2, f3 (thesis Fig. 4.1)",
+            f_hz,
+            [("SH", rig[sh]), ("UNS", rig[uns])],
+            [("SH", analytic[sh]), ("UNS", analytic[uns])],
+            crossovers,
+        ),
+    )
     write_text(out / "frf.csv", _csv_text(["curve", "f_hz", *RESPONSES], frf_rows))
 
     sweep = passive_sweep(f_hz)
@@ -322,9 +345,12 @@ def run_study(out: str | Path, progress=print) -> dict:
     for c_s in (800.0, 2000.0):
         resp = analytic_response("passive", f_hz, IWM.with_(c_s=c_s))
         base.append((f"passive c_s={c_s:g} (analytic)", *performance(f_hz, resp, iwm)))
-    write_bytes(out / "plane_2_3_iwm_vs_conventional.png", plot_plane(
-        "IWM vs conventional (thesis Fig. 2.3)", sweep,
-        [("nominal IWM", 1.0, 1.0)] + base))  # fmt: skip
+    write_bytes(
+        out / "plane_2_3_iwm_vs_conventional.png",
+        plot_plane(
+            "IWM vs conventional (thesis Fig. 2.3)", sweep, [("nominal IWM", 1.0, 1.0)] + base
+        ),
+    )
     for stem, group_key in PLANES.items():
         title, group = GROUPS[group_key]
         pts = [(v.label, *j_points[v]) for v in group] + base[1:]

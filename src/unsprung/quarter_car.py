@@ -231,8 +231,10 @@ def crossovers_hz(
     grid = np.geomspace(*f_range_hz, n_grid)
     g = gap(grid)
     idx = np.flatnonzero(np.sign(g[:-1]) != np.sign(g[1:]))
-    roots = [optimize.brentq(lambda f: float(gap(np.array(f))), grid[i], grid[i + 1], xtol=1e-9)
-             for i in idx]  # fmt: skip
+    roots = [
+        optimize.brentq(lambda f: float(gap(np.array(f))), grid[i], grid[i + 1], xtol=1e-9)
+        for i in idx
+    ]
     if not roots:
         raise ValueError(f"SH and UNS responses do not cross in {f_range_hz} Hz")
     return tuple(roots)

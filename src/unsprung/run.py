@@ -172,8 +172,9 @@ def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
         lateral_max_m=float(np.max(np.abs(tr.lateral[sl]))),
         wall_time_s=run.wall_time_s,
     )
-    for c, s, e, lo in zip(CORNERS, sig.per_wheel, eff.per_wheel, tr.liftoff[sl].mean(axis=0),
-                           strict=True):  # fmt: skip
+    for c, s, e, lo in zip(
+        CORNERS, sig.per_wheel, eff.per_wheel, tr.liftoff[sl].mean(axis=0), strict=True
+    ):
         out[f"sigma_fz_{c}"] = float(s)
         out[f"e_c_{c}"] = float(e)
         out[f"liftoff_{c}"] = float(lo)

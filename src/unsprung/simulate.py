@@ -25,6 +25,7 @@ gains scheduled with speed for a 0.3 Hz, ζ = 0.9 lateral response).
 from __future__ import annotations
 
 import math
+import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -56,7 +57,7 @@ class SimConfig:
     control_every: int = 1
     driver_every: int = 10
     record_every: int = 1
-    nthread: int = 1
+    nthread: int | None = None  # None: one per simulation, up to the CPUs
     friction: float = 1.0
     torque_cap_fraction: float = 0.5
     speed_bandwidth_rad_s: float = 8.0
@@ -108,7 +109,8 @@ class FullCarPlant:
         self.n_sim = n_sim
         self.speed = speed
         self.dt_control = cfg.control_dt
-        self.batch = mujoco.batch.Batch(model, n_sim, nthread=cfg.nthread, persistent=True)
+        threads = cfg.nthread or min(n_sim, os.cpu_count() or 1)
+        self.batch = mujoco.batch.Batch(model, n_sim, nthread=threads, persistent=True)
         self.qpos = self.batch.bind("qpos")
         self.qvel = self.batch.bind("qvel")
         self.ctrl = self.batch.bind("ctrl")
@@ -129,8 +131,11 @@ class FullCarPlant:
         self._place_cars()
 
     def _index(self, model) -> None:
-        sensor = [model.sensor(f"{c}_{q}") for q in ("body_vel", "body_acc", "hub_vel", "hub_acc")
-                  for c in CORNERS]  # fmt: skip
+        sensor = [
+            model.sensor(f"{c}_{q}")
+            for q in ("body_vel", "body_acc", "hub_vel", "hub_acc")
+            for c in CORNERS
+        ]
         self._i_sense = np.array([s.adr[0] + 2 for s in sensor])  # z components, 4 × 4
         self._i_cog_acc = model.sensor("body_acc").adr[0] + 2
         pos = [model.sensor(f"{c}_wheel_pos").adr[0] for c in CORNERS]
@@ -164,8 +169,15 @@ class FullCarPlant:
         """Move each ground patch under its probe (see :mod:`unsprung.contact`)."""
         xy = self.sensordata[:, self._i_wheel_xy]  # (n_sim, 4, 2), positions now
         travel = self.cfg.timestep * self.qvel[:, 0:1]
-        write_patches(self._grid, xy[..., 0], xy[..., 1], travel, self.info.probe_radius,
-                      self.mocap_pos, self.mocap_quat)  # fmt: skip
+        write_patches(
+            self._grid,
+            xy[..., 0],
+            xy[..., 1],
+            travel,
+            self.info.probe_radius,
+            self.mocap_pos,
+            self.mocap_quat,
+        )
 
     def _lateral_gains(self) -> None:
         # kinematic bicycle: ÿ = (v²/L) δ; δ = −k_y y − k_ψ ψ gives ω_n² = k_y v²/L and

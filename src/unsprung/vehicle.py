@@ -87,7 +87,7 @@ class CarInfo:
                 k_t=float(self.k_t[i]),
                 c_t=float(self.c_t[i]),
                 c_a=c_a,
-            )  # fmt: skip
+            )
             for i in range(4)
         ]
 
@@ -261,13 +261,21 @@ def car_info(model: mujoco.MjModel, vehicle: str = "iwm") -> CarInfo:
 
 
 def build_car(
-    road=None, vehicle: str = "iwm", timestep: float | None = None, contact: str = "tangent"
+    road=None,
+    vehicle: str = "iwm",
+    timestep: float | None = None,
+    contact: str = "tangent",
+    visual: bool = False,
 ):
-    """Compile the car (on ``road`` if given) and read it back: ``(model, CarInfo)``."""
+    """Compile the car (on ``road`` if given) and read it back: ``(model, CarInfo)``.
+
+    ``visual`` adds the raw road as a visual heightfield (for a viewer; simulations and
+    recordings do without it).
+    """
     spec = car_spec(vehicle)
     if timestep is not None:
         spec.option.timestep = timestep
     if road is not None:
-        attach_road(spec, road, contact)
+        attach_road(spec, road, contact, visual)
     model = spec.compile()
     return model, car_info(model, vehicle)

@@ -24,8 +24,14 @@ PARAM_FLAGS = {
 def _add_params(p: argparse.ArgumentParser) -> None:
     for field, (flag, unit, what) in PARAM_FLAGS.items():
         default = getattr(IWM, field)
-        p.add_argument(flag, dest=field, type=float, metavar=unit, default=default,
-                       help=f"{what} (default {default:g}, the IWM quarter car)")  # fmt: skip
+        p.add_argument(
+            flag,
+            dest=field,
+            type=float,
+            metavar=unit,
+            default=default,
+            help=f"{what} (default {default:g}, the IWM quarter car)",
+        )
 
 
 def _quarter_car(args: argparse.Namespace) -> QuarterCar:
@@ -49,8 +55,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = qsub.add_parser("frf", help="frequency responses of one controller to road displacement")
     p.add_argument("--controller", required=True, metavar="NAME", help="a registered law")
-    p.add_argument("--source", choices=("analytic", "mujoco"), default="analytic",
-                   help="exact linear model or the MuJoCo rig driven by a chirp")  # fmt: skip
+    p.add_argument(
+        "--source",
+        choices=("analytic", "mujoco"),
+        default="analytic",
+        help="exact linear model or the MuJoCo rig driven by a chirp",
+    )
     _add_params(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_frf)
@@ -101,8 +111,12 @@ def run_frf(args: argparse.Namespace) -> int:
     heads = ("f [Hz]", "z_s acc 1/s2", "z_s disp", "z_u acc 1/s2", "tyre defl")
     print(" ".join(f"{h:>{w}}" for h, w in zip(heads, (8, 14, 10, 14, 10), strict=True)))
     for i in range(0, f_hz.size, 6):
-        print(f"{f_hz[i]:8.3f} " + " ".join(f"{resp[k][i]:{w}.4g}" for k, w in
-              zip(RESPONSES, (14, 10, 14, 10), strict=True)))  # fmt: skip
+        print(
+            f"{f_hz[i]:8.3f} "
+            + " ".join(
+                f"{resp[k][i]:{w}.4g}" for k, w in zip(RESPONSES, (14, 10, 14, 10), strict=True)
+            )
+        )
     return 0
 
 

@@ -9,10 +9,24 @@ import sys
 
 #: Keys of ``unsprung run --json``, in order.
 RUN_KEYS = (
-    "road", "speed_kmh", "controller", "vehicle", "a_peak", "vdv_v", "vdv_ms", "msdv", "aw_v",
-    "sigma_fz", "e_c", "sim_time_s", "wall_time_s", "speed_mean_kmh", "speed_max_error_kmh",
-    "speed_max_error_1s_kmh", "lateral_max_m",
-)  # fmt: skip
+    "road",
+    "speed_kmh",
+    "controller",
+    "vehicle",
+    "a_peak",
+    "vdv_v",
+    "vdv_ms",
+    "msdv",
+    "aw_v",
+    "sigma_fz",
+    "e_c",
+    "sim_time_s",
+    "wall_time_s",
+    "speed_mean_kmh",
+    "speed_max_error_kmh",
+    "speed_max_error_1s_kmh",
+    "lateral_max_m",
+)
 
 
 def _speed(text: str) -> float:
@@ -48,21 +62,41 @@ def run(args: argparse.Namespace) -> int:
     if sys.stderr.isatty() and not args.json:
 
         def progress(frac):
-            print(f"\r{args.controller} on {road.name} at {args.speed:g} km/h: {frac:5.1%}",
-                  end="", file=sys.stderr, flush=True)  # fmt: skip
+            print(
+                f"\r{args.controller} on {road.name} at {args.speed:g} km/h: {frac:5.1%}",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
 
     r = simulate(road, args.speed, args.controller, args.vehicle, progress=progress)
     if progress:
         print(file=sys.stderr)
-    out = {"road": r.road, "speed_kmh": r.speed_kmh, "controller": r.controller,
-           "vehicle": r.vehicle, **r.kpis}  # fmt: skip
+    out = {
+        "road": r.road,
+        "speed_kmh": r.speed_kmh,
+        "controller": r.controller,
+        "vehicle": r.vehicle,
+        **r.kpis,
+    }
     if args.json:
         print(json.dumps(out))
         return 0
-    units = {"a_peak": "m/s²", "vdv_v": "m/s^1.75", "vdv_ms": "m/s^1.75", "msdv": "m/s^1.5",
-             "aw_v": "m/s²", "sigma_fz": "–", "e_c": "N", "sim_time_s": "s", "wall_time_s": "s",
-             "speed_mean_kmh": "km/h", "speed_max_error_kmh": "km/h",
-             "speed_max_error_1s_kmh": "km/h", "lateral_max_m": "m"}  # fmt: skip
+    units = {
+        "a_peak": "m/s²",
+        "vdv_v": "m/s^1.75",
+        "vdv_ms": "m/s^1.75",
+        "msdv": "m/s^1.5",
+        "aw_v": "m/s²",
+        "sigma_fz": "–",
+        "e_c": "N",
+        "sim_time_s": "s",
+        "wall_time_s": "s",
+        "speed_mean_kmh": "km/h",
+        "speed_max_error_kmh": "km/h",
+        "speed_max_error_1s_kmh": "km/h",
+        "lateral_max_m": "m",
+    }
     for key in RUN_KEYS:
         value = out.get(key)
         text = f"{value:.4g}" if isinstance(value, float) else str(value)

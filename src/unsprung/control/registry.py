@@ -58,7 +58,7 @@ LAWS: dict[str, LawSpec] = {
             "active",
             "Unsprung Negative Skyhook F = -c_a zu'",
             ("zu_dot",),
-        ),  # fmt: skip
+        ),
         LawSpec(
             "lqr",
             c.LQR,
@@ -78,7 +78,7 @@ LAWS: dict[str, LawSpec] = {
             "mixed SH/UNS by frequency-range selectors (eq. 4.16)",
             ("zs_dot", "zs_ddot", "zu_dot"),
             {"crossovers_hz": _CROSS},
-        ),  # fmt: skip
+        ),
         LawSpec(
             "stft",
             c.STFTMixed,
@@ -99,7 +99,7 @@ LAWS: dict[str, LawSpec] = {
             "semi-active",
             "Skyhook 2-state (eq. 3.7)",
             ("zs_dot", "stroke_dot"),
-        ),  # fmt: skip
+        ),
         LawSpec(
             "sa-sh-linear",
             c.SASkyhookLinear,
@@ -107,21 +107,21 @@ LAWS: dict[str, LawSpec] = {
             "Skyhook linear (eq. 3.8)",
             ("zs_dot", "stroke_dot"),
             {"alpha": _ALPHA},
-        ),  # fmt: skip
+        ),
         LawSpec(
             "sa-sh-add",
             c.SASkyhookADD,
             "semi-active",
             "Skyhook ADD (eq. 3.9)",
             ("zs_ddot", "stroke_dot"),
-        ),  # fmt: skip
+        ),
         LawSpec(
             "sa-gh-2state",
             c.SAGroundhook2State,
             "semi-active",
             "Groundhook 2-state (3.13)",
             ("zu_dot", "stroke_dot"),
-        ),  # fmt: skip
+        ),
         LawSpec(
             "sa-gh-linear",
             c.SAGroundhookLinear,
@@ -129,14 +129,14 @@ LAWS: dict[str, LawSpec] = {
             "Groundhook linear (3.14)",
             ("zu_dot", "stroke_dot"),
             {"alpha": _ALPHA},
-        ),  # fmt: skip
+        ),
         LawSpec(
             "sa-gh-add",
             c.SAGroundhookADD,
             "semi-active",
             "Groundhook ADD (eq. 3.15)",
             ("zu_ddot", "stroke_dot"),
-        ),  # fmt: skip
+        ),
         LawSpec(
             "sa-hybrid",
             c.SAHybrid,
@@ -144,7 +144,7 @@ LAWS: dict[str, LawSpec] = {
             "hybrid (eqs. 3.16-3.19)",
             ("zs_dot", "zu_dot", "stroke_dot"),
             {"alpha": _ALPHA},
-        ),  # fmt: skip
+        ),
         LawSpec(
             "sa-mixed-sh-add",
             c.SAMixedSkyhookADD,

@@ -297,6 +297,42 @@ class Road:
 
     # --- output -----------------------------------------------------------------------
 
+    def window(
+        self,
+        start_m: float,
+        length_m: float,
+        lead_in_m: float = 12.0,
+        run_out_m: float = 6.0,
+        taper_m: float = 2.0,
+    ) -> Road:
+        """A piece of the scored section as a road of its own, between flat ends.
+
+        Parameters
+        ----------
+        start_m, length_m : float
+            Where the piece starts (from the start of the scored section) and its length, m.
+        lead_in_m, run_out_m : float
+            Flat road before and after it, m.
+        taper_m : float
+            Raised-cosine fade of the piece's ends to zero height, m (part of the piece).
+        """
+        i0 = int(round((self.scored_start_m + start_m) / self.dx))
+        n = int(round(length_m / self.dx)) + 1
+        if start_m < 0 or i0 + n > self.x.size or length_m <= 2 * taper_m:
+            raise ValueError(f"window {start_m:g} + {length_m:g} m does not fit {self.name}")
+        piece = self.z[:, i0 : i0 + n].copy()
+        n_t = int(round(taper_m / self.dx))
+        ramp = 0.5 * (1 - np.cos(np.pi * np.arange(n_t) / n_t))
+        piece[:, :n_t] *= ramp
+        piece[:, n - n_t :] *= ramp[::-1]
+        n_lead, n_out = int(round(lead_in_m / self.dx)), int(round(run_out_m / self.dx))
+        ny = self.y.size
+        z = np.hstack([np.zeros((ny, n_lead)), piece, np.zeros((ny, n_out))])
+        x = np.arange(z.shape[1]) * self.dx
+        lead = n_lead * self.dx
+        return Road(f"{self.name}[{start_m:g}+{length_m:g}]", f"window of {self.name}", x, self.y,
+                    z, lead, lead, lead + (n - 1) * self.dx)  # fmt: skip
+
     def to_trimesh(self, max_faces: int = 400_000):
         """A :class:`trimesh.Trimesh` of the surface, regularly decimated to ≤ ``max_faces``."""
         from unsprung.road.mesh import road_mesh

@@ -1,0 +1,9 @@
+"""gerotek_fatigue at 60 km/h with passive, SH, UNS, FRS and STFT (thesis chapter 6).
+
+Usage: `python scripts/gerotek_fatigue_60.py [--out DIR] [--controllers ...] [--no-rrd]`
+"""
+
+from unsprung.scenario import scenario_main
+
+if __name__ == "__main__":
+    raise SystemExit(scenario_main("gerotek_fatigue", 60.0))

@@ -1,0 +1,9 @@
+"""gerotek_parallel_corrugations at 10 km/h with passive, SH, UNS, FRS and STFT (thesis chapter 6).
+
+Usage: `python scripts/gerotek_parallel_corrugations_10.py [--out DIR] [--no-rrd]`
+"""
+
+from unsprung.scenario import scenario_main
+
+if __name__ == "__main__":
+    raise SystemExit(scenario_main("gerotek_parallel_corrugations", 10.0))

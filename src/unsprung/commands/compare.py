@@ -1,0 +1,50 @@
+"""``unsprung compare``: every road × speed × controller, with tables, figures and recordings."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from unsprung.commands.run import _speed
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from unsprung.compare import DEFAULT_CONTROLLERS, DEFAULT_ROADS, DEFAULT_SPEEDS
+    from unsprung.vehicle import VEHICLES
+
+    p = sub.add_parser(
+        "compare",
+        help="the full comparison: roads × speeds × controllers (the thesis's chapter 6)",
+        description="Run every road at every speed with every controller, batched per road and "
+        "speed, and write kpis.csv, results.json, summary.md (beside thesis Tables 6.1-6.8), "
+        "fig_<road>_<speed>.png and runs/<road>_<speed>_<controller>.rrd.",
+    )
+    p.add_argument("--roads", nargs="+", default=list(DEFAULT_ROADS), metavar="ROAD")
+    p.add_argument("--speeds", nargs="+", type=_speed, default=list(DEFAULT_SPEEDS), metavar="KMH")
+    p.add_argument("--controllers", nargs="+", default=list(DEFAULT_CONTROLLERS), metavar="NAME")
+    p.add_argument("--vehicle", default="iwm", choices=sorted(VEHICLES))
+    p.add_argument("--out", default="results", metavar="DIR", help="output directory")
+    p.add_argument("--no-rrd", action="store_true", help="do not write rerun recordings")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from unsprung.compare import CompareSettings, run_compare, terminal_progress
+
+    settings = CompareSettings(
+        roads=args.roads,
+        speeds=args.speeds,
+        controllers=args.controllers,
+        vehicle=args.vehicle,
+        out=Path(args.out),
+        rrd=not args.no_rrd,
+    )
+    result = run_compare(settings, terminal_progress())
+    failed = [r for r in result.rows if r["status"] != "ok"]
+    print(
+        f"{len(result.rows)} runs ({len(failed)} failed) in {result.wall_time_s:.1f} s,"
+        f" {result.sim_steps / result.wall_time_s:.0f} sim-steps/s; wrote {result.out}/summary.md"
+    )
+    for r in failed:
+        print(f"  failed: {r['road']} {r['speed_kmh']:g} km/h {r['controller']}: {r['error']}")
+    return 1 if failed and len(failed) == len(result.rows) else 0

@@ -1,0 +1,259 @@
+"""The comparison's report: ``summary.md`` beside the thesis's Tables 6.1–6.8, and the figures.
+
+Agreement is counted on the thesis's *findings*: for each table, KPI (a_peak, VDV_v, VDV_ms,
+σ_Fz) and controller (FRS, STFT, SH, UNS), whether the controller is better (lower) or
+worse than the nominal passive car. A finding is reproduced when our run says the same.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+
+from unsprung.fileio import write_bytes
+from unsprung.tables import markdown_table
+from unsprung.thesis_data import COLUMNS, ROW_CONTROLLER, ROWS, full_car_table
+
+FINDING_KEYS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz")
+LABELS = {
+    "a_peak": "a_peak m/s²",
+    "vdv_v": "VDV_v",
+    "vdv_ms": "VDV_ms",
+    "sigma_fz": "σ_Fz",
+    "e_c": "e_c N",
+}
+
+
+def _groups(rows: list[dict]) -> dict[tuple[str, float], dict[str, dict]]:
+    out: dict[tuple[str, float], dict[str, dict]] = {}
+    for r in rows:
+        out.setdefault((r["road"], r["speed_kmh"]), {})[r["controller"]] = r
+    return out
+
+
+def _ok(row: dict | None) -> bool:
+    return row is not None and row["status"] == "ok"
+
+
+def ours_table(group: dict[str, dict]) -> dict[str, tuple]:
+    """Our values in the thesis's row layout (None where a run is missing or failed)."""
+    out = {}
+    for label in ROWS:
+        row = group.get(ROW_CONTROLLER[label])
+        if not _ok(row):
+            continue
+        values = [row[k] for k in COLUMNS]
+        if label == "Nominal":
+            values[-1] = None  # no control force: the thesis prints N/A
+        out[label] = tuple(values)
+    return out
+
+
+def findings(ours: dict[str, tuple], theirs: dict[str, tuple]) -> list[dict]:
+    """The thesis's better/worse-than-nominal findings and whether we reproduce each."""
+    out = []
+    if "Nominal" not in ours:
+        return out
+    for label in ("FRS", "STFT", "SH", "UNS"):
+        if label not in ours:
+            continue
+        for key in FINDING_KEYS:
+            j = COLUMNS.index(key)
+            thesis_better = theirs[label][j] < theirs["Nominal"][j]
+            ours_better = ours[label][j] < ours["Nominal"][j]
+            out.append(
+                {
+                    "controller": label,
+                    "kpi": key,
+                    "thesis_better": thesis_better,
+                    "ours_better": ours_better,
+                    "agree": thesis_better == ours_better,
+                    "thesis_ratio": theirs[label][j] / theirs["Nominal"][j],
+                    "ours_ratio": ours[label][j] / ours["Nominal"][j],
+                }
+            )
+    return out
+
+
+def _normalised(table: dict[str, tuple]) -> dict[str, tuple]:
+    nom = table.get("Nominal")
+    if nom is None:
+        return {}
+    return {k: tuple(v[j] / nom[j] for j in range(4)) for k, v in table.items()}
+
+
+def _fmt(v) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "—"
+    return f"{v:.4g}"
+
+
+def _section(road: str, speed: float, group: dict[str, dict]) -> tuple[list[str], list[dict]]:
+    lines = [f"## {road}, {speed:g} km/h", ""]
+    failed = [r for r in group.values() if not _ok(r)]
+    for r in failed:
+        lines.append(f"- **{r['controller']} failed**: {r['error']}")
+    ours = ours_table(group)
+    thesis = full_car_table(road, speed)
+    extra_rows = [c for c in group if c not in ROW_CONTROLLER.values() and _ok(group[c])]
+    rows = []
+    for label in ROWS:
+        if label in ours:
+            rows.append([label, *map(_fmt, ours[label])])
+        if thesis:
+            rows.append([f"*{label} (thesis)*", *map(_fmt, thesis[1][label])])
+    for c in extra_rows:
+        rows.append([c, *(_fmt(group[c][k]) for k in COLUMNS)])
+    title = f"thesis Table {thesis[0]}" if thesis else "no thesis table for this road and speed"
+    lines += [
+        f"Absolute values ({title}):",
+        "",
+        markdown_table(["model", *(LABELS[k] for k in COLUMNS)], rows),
+        "",
+    ]
+    norm_rows = []
+    thesis_norm = _normalised(thesis[1]) if thesis else {}
+    for label, values in _normalised(ours).items():
+        norm_rows.append([label, *map(_fmt, values)])
+        if label in thesis_norm:
+            norm_rows.append([f"*{label} (thesis)*", *map(_fmt, thesis_norm[label])])
+    if norm_rows:
+        lines += [
+            "Normalised to the passive car:",
+            "",
+            markdown_table(["model", *(LABELS[k] for k in FINDING_KEYS)], norm_rows),
+            "",
+        ]
+    found = findings(ours, thesis[1]) if thesis else []
+    if found:
+        agree = sum(f["agree"] for f in found)
+        lines.append(
+            f"Thesis findings (better/worse than nominal) reproduced: **{agree} of {len(found)}**."
+        )
+        missed = [
+            f"{f['controller']} {LABELS[f['kpi']]} ({'better' if f['thesis_better'] else 'worse'}"
+            f" in the thesis, {f['ours_ratio']:.3f} of nominal here)"
+            for f in found
+            if not f["agree"]
+        ]
+        if missed:
+            lines.append("Not reproduced: " + "; ".join(missed) + ".")
+        lines.append("")
+    for f in found:
+        f.update(road=road, speed_kmh=speed)
+    return lines, found
+
+
+DISCUSSION = """## Where and why we differ
+
+- **Vehicle.** The thesis drove IPG CarMaker's multibody car; ours is Table 2.2's masses,
+  springs and dampers on vertical slide joints (no kinematics, anti-dive or compliance), with
+  our stated assumptions for unsprung mass (70 kg per corner), tyre damping and inertias. With
+  Table 2.2's heavy passive dampers (2500/3000 N·s/m) each corner's SH and UNS responses cross
+  only once (about 1.6 Hz front, 2.2 Hz rear), so our mixed controllers switch between SH below
+  that and UNS above it; the thesis quotes the quarter car's three crossovers.
+- **Tyre.** MF-Swift has a contact patch and an enveloping (effective road) model and belt
+  dynamics; ours is a point-like rigid wheel of radius 0.31 m on a 300 kN/m vertical spring
+  with Coulomb friction. Short features (25 mm corrugations every 0.75 m, pothole edges) reach
+  our hubs almost unfiltered, which shows first in σ_Fz and a_peak.
+- **Roads.** Gerotek's measured profiles are not public. Ours have Table 2.3's roughness
+  statistics over 0.1–10 cycles/m and features whose sizes we chose (see `roads/*.toml`), so
+  they are statistically like the test roads, not the same roads. With n = 2.9 the fatigue
+  road's A puts far more power into the 0.1–1 cycles/m band than the thesis's responses
+  suggest (its 60 km/h a_peak and σ_Fz are several times the thesis's); if Table 2.3's A were
+  per rad/m rather than cycles/m the road would be 5× smoother in amplitude.
+- **Control.** Our controllers run at 1 kHz with ideal sensing (accelerations one step old) and
+  the STFT on 100 Hz samples; the thesis's Simulink ran continuous laws.
+"""
+
+
+def render_summary(rows: list[dict], settings, extra: dict) -> str:
+    """The markdown report of a comparison."""
+    groups = _groups(rows)
+    sections, found = [], []
+    for (road, speed), group in groups.items():
+        lines, f = _section(road, speed, group)
+        sections += lines
+        found += f
+    wall = extra.get("wall_time_s", float("nan"))
+    steps = extra.get("sim_steps", 0)
+    agree = sum(f["agree"] for f in found)
+    head = [
+        "# Full-car comparison",
+        "",
+        f"Roads: {', '.join(dict.fromkeys(r['road'] for r in rows))};"
+        f" speeds {', '.join(f'{s:g}' for s in settings.speeds)} km/h;"
+        f" controllers {', '.join(dict.fromkeys(r['controller'] for r in rows))};"
+        f" vehicle {settings.vehicle}.",
+        f"{len(rows)} runs ({sum(r['status'] != 'ok' for r in rows)} failed),"
+        f" {steps} simulation steps in {wall:.1f} s ({steps / wall if wall else 0:.0f} steps/s).",
+        "",
+        f"**Thesis findings reproduced: {agree} of {len(found)}** (each controller's"
+        " better/worse than nominal, per KPI a_peak, VDV_v, VDV_ms, σ_Fz, over the tables below).",
+        "",
+    ]
+    if found:
+        worst = sorted(found, key=lambda f: -abs(math.log(f["ours_ratio"] / f["thesis_ratio"])))[:3]
+        head += [
+            "The three findings furthest from the thesis (ratio to nominal, ours vs thesis):",
+            "",
+        ]
+        for f in worst:
+            head.append(
+                f"- {f['road']} {f['speed_kmh']:g} km/h, {f['controller']} {LABELS[f['kpi']]}:"
+                f" {f['ours_ratio']:.3f} here, {f['thesis_ratio']:.3f} in the thesis"
+            )
+        head.append("")
+    return "\n".join(head + sections + [DISCUSSION])
+
+
+def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
+    """Normalised bar chart of one road and speed, like thesis Figs. 6.1–6.8."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    passive = group.get("passive")
+    if not _ok(passive):
+        return None
+    controllers = [c for c in group if c != "passive" and _ok(group[c])]
+    thesis = full_car_table(road, speed)
+    to_row = {v: k for k, v in ROW_CONTROLLER.items()}
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    width = 0.8 / max(1, len(controllers))
+    x = np.arange(len(FINDING_KEYS))
+    for i, c in enumerate(controllers):
+        vals = [group[c][k] / passive[k] for k in FINDING_KEYS]
+        pos = x - 0.4 + width * (i + 0.5)
+        ax.bar(pos, vals, width, label=c.upper(), color=f"C{i}")
+        label = to_row.get(c)
+        if thesis and label:
+            t = thesis[1]
+            ref = [
+                t[label][COLUMNS.index(k)] / t["Nominal"][COLUMNS.index(k)] for k in FINDING_KEYS
+            ]
+            ax.plot(pos, ref, "k_", markersize=14, mew=2, label="thesis" if i == 0 else None)
+    ax.axhline(1.0, color="0.3", ls="--", lw=0.8)
+    ax.set_xticks(x, [LABELS[k] for k in FINDING_KEYS])
+    ax.set_ylabel("relative to passive")
+    ax.set_title(
+        f"{road}, {speed:g} km/h" + (f" (thesis Fig./Table {thesis[0]})" if thesis else "")
+    )
+    ax.legend(fontsize=8, ncol=3)
+    ax.grid(axis="y", alpha=0.3)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def write_figures(rows: list[dict], out: Path) -> None:
+    """Write ``fig_<road>_<speed>.png`` for every road and speed with a passive run."""
+    for (road, speed), group in _groups(rows).items():
+        png = figure_png(road, speed, group)
+        if png is not None:
+            write_bytes(out / f"fig_{road}_{speed:g}.png", png)
