@@ -1,0 +1,143 @@
+"""Rerun recordings (``.rrd``) of full-car runs: the car on the road, its signals and KPIs.
+
+One call, :func:`write_recording`, turns a :class:`~unsprung.run.Run` and its road into one
+``.rrd`` file with a stored blueprint; ``unsprung replay RUN.rrd`` opens it. Entity tree
+(time line ``sim_time``, a duration in s):
+
+- ``world`` (static view coordinates, z up); ``world/road``: the road mesh, static,
+  decimated to at most ``max_road_faces`` triangles, coloured by height;
+- ``world/car``: the body pose at :data:`POSE_RATE_HZ`; ``world/car/shell`` its box;
+- ``world/wheels/<c>``: each wheel's pose (centre, steer, spin) at :data:`POSE_RATE_HZ`;
+  ``…/tyre`` a cylinder of the wheel radius, ``…/spoke`` a bar that shows the spin;
+- ``signals/a_z`` and ``signals/a_wv``: CoG vertical acceleration, raw and Wv-weighted
+  (m/s²); ``signals/f_c``, ``signals/f_z``, ``signals/stroke``: control force (N), tyre
+  load (N) and stroke (m), four series ``fl, fr, rl, rr`` each — all at the trace rate;
+- ``stft/f_est/<c>``: the controller's frequency estimate (Hz) where it has one;
+  ``stft/crossover/<c>``: that corner's SH/UNS crossovers as horizontal lines;
+- ``mode/<c>``: the controller mode as a state timeline (``StateChange``), named by
+  ``Trace.mode_names``;
+- ``kpi/summary``: identity and KPI tables (Markdown); ``kpi/values``: the KPIs as
+  floats; ``run``: road, speed_kmh, controller, vehicle, error, ok (``AnyValues``).
+
+Files are deterministic as far as rerun allows: the recording id is a hash of the run
+(the same run gives the same id), no start time is stored, but rerun draws fresh chunk
+and blueprint ids on every write, so two writes of one run differ in those bytes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import uuid
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+from rerun.error_utils import catch_and_log_exceptions
+
+from unsprung.errors import InputError
+from unsprung.fileio import atomic_write
+from unsprung.record import scene, signals
+from unsprung.record.columns import TIMELINE
+from unsprung.record.layout import recording_blueprint
+from unsprung.record.rrd import RRD_MAGIC, check_rrd
+from unsprung.record.scene import POSE_RATE_HZ
+
+__all__ = [
+    "POSE_RATE_HZ",
+    "RRD_MAGIC",
+    "TIMELINE",
+    "check_rrd",
+    "recording_blueprint",
+    "recording_id",
+    "write_recording",
+]
+
+
+def recording_id(run) -> str:
+    """A UUID that is a hash of the run's identity and trace: same run, same id.
+
+    The viewer merges files that share a recording id, so the trace is hashed too: runs
+    that differ in any traced sample (another controller, or changed code) get other ids.
+    """
+    h = hashlib.sha256(json.dumps(signals.identity(run), sort_keys=True).encode())
+    tr = run.trace
+    for a in (tr.t, tr.pos, tr.quat, tr.a_z, tr.f_c, tr.f_z):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return str(uuid.UUID(bytes=h.digest()[:16], version=4))
+
+
+def _check_args(path: Path, max_road_faces: int) -> None:
+    if not path.parent.is_dir():
+        raise InputError(f"{path}: output directory {path.parent} does not exist")
+    if isinstance(max_road_faces, bool) or not isinstance(max_road_faces, int | np.integer):
+        raise ValueError(f"max_road_faces must be an integer, got {max_road_faces!r}")
+    if max_road_faces < 2:
+        raise ValueError(f"max_road_faces must be ≥ 2, got {max_road_faces}")
+
+
+def _log_run(rec: rr.RecordingStream, run, road, max_road_faces: int) -> None:
+    tr = run.trace
+    rec.send_recording_name(f"{run.controller} on {run.road} at {run.speed_kmh:g} km/h")
+    signals.log_kpis(rec, run)
+    scene.log_road(rec, road, max_road_faces)
+    scene.log_car_shapes(rec, run.info.wheel_radius)
+    scene.log_car_motion(rec, run, scene.pose_rows(tr.t, tr.dt))
+    signals.log_signals(rec, run)
+    with_frequency = signals.log_frequency(rec, run)
+    signals.log_modes(rec, run)
+    start = tr.pos[0] if tr.t.size else np.zeros(3)
+    rec.send_blueprint(recording_blueprint(start, with_frequency=with_frequency))
+
+
+def write_recording(
+    run, road, path, *, max_road_faces: int = 200_000, application_id: str = "unsprung"
+) -> Path:
+    """Write ``run`` over ``road`` to one rerun ``.rrd`` file with its blueprint, atomically.
+
+    Parameters
+    ----------
+    run : Run
+        A finished run (a failed one too: its trace up to the failure is recorded).
+    road : Road
+        The road it drove on (for the mesh).
+    path : str or path-like
+        The ``.rrd`` file to write; its directory must exist. Written to a temporary file
+        beside it and renamed, so ``path`` holds a whole recording or is left untouched.
+    max_road_faces : int
+        Upper bound on the road mesh's triangles (regular decimation of the grid).
+    application_id : str
+        Rerun application id; the viewer keys stored blueprints by it.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Notes
+    -----
+    Scalar signals are at the trace rate (1 kHz by default), the 3-D transforms at
+    :data:`POSE_RATE_HZ`. A 61 s run (10 km/h on ``gerotek_fatigue``) is 16 MB: 13 MB of
+    signals, 3 MB of road mesh at the default 200 000 faces; it writes in about 0.5 s. Every
+    time series goes through ``send_columns``; rerun runs in strict mode for the whole
+    write, so a bad value raises instead of being dropped with a warning.
+    """
+    path = Path(path)
+    _check_args(path, max_road_faces)
+    # a dedicated stream: several recordings can be written from one process, none of
+    # them touches the global one; no automatic properties, so no wall-clock start time
+    rec = rr.RecordingStream(application_id, recording_id=recording_id(run), send_properties=False)
+    stream = rec.binary_stream()
+    try:
+        with catch_and_log_exceptions("unsprung.record", strict=True):
+            _log_run(rec, run, road, max_road_faces)
+        rec.flush()
+    finally:
+        # ends the stream; its footer (the chunk manifest readers seek with) comes only now
+        rec.disconnect()
+    data = stream.read()
+    if not data or not data.startswith(RRD_MAGIC):
+        raise RuntimeError(f"rerun produced no recording for {path}")
+    with atomic_write(path, "wb") as fh:
+        fh.write(data)
+    return path

@@ -1,0 +1,212 @@
+"""The time series, controller modes and KPIs of a recording.
+
+Scalar signals go at the trace's full rate (1 kHz by default): a 60 s run is 60 000 rows
+per entity, about 0.5 MB per float column, so nothing needs decimating. The per-corner
+quantities (``f_c``, ``f_z``, ``stroke``) are one entity each with four named series; the
+STFT estimate is one entity per corner holding only the samples where it changes (the
+estimator updates at 100 Hz; the trace holds the value in between), drawn as steps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import rerun as rr
+
+from unsprung.kpi import COMFORT_UNITS
+from unsprung.record.columns import CORNER_RGB, corner_series, sim_time
+from unsprung.vehicle import CORNERS
+from unsprung.weighting import MIN_SAMPLE_RATE_HZ, apply_weighting
+
+#: Per-corner signals: entity under ``signals/`` → (trace field, what it is, unit).
+CORNER_SIGNALS = {
+    "f_c": ("f_c", "control force F_c", "N"),
+    "f_z": ("f_z", "tyre load F_z", "N"),
+    "stroke": ("stroke", "suspension stroke from static", "m"),
+}
+#: Units of the KPIs that :func:`unsprung.run.run_kpis` reports (per-wheel keys by prefix).
+KPI_UNITS = {
+    **COMFORT_UNITS, "sigma_fz": "–", "e_c": "N", "liftoff": "fraction of time",
+    "sim_time_s": "s", "wall_time_s": "s", "speed_mean_kmh": "km/h", "speed_max_error_kmh": "km/h",
+    "speed_max_error_1s_kmh": "km/h", "lateral_max_m": "m",
+}  # fmt: skip
+
+
+def _send(rec, entity: str, t: np.ndarray, values: np.ndarray) -> None:
+    rec.send_columns(entity, indexes=[sim_time(t)], columns=rr.Scalars.columns(scalars=values))
+
+
+def weighted_acceleration(a_z: np.ndarray, dt: float) -> np.ndarray:
+    """The Wv-weighted CoG acceleration (m/s²) over the leading finite part of ``a_z``.
+
+    A diverged run's trace ends in NaN; weighting is a filter over the whole record, so
+    only the samples before the first non-finite one are weighted (none if too few).
+    """
+    bad = np.flatnonzero(~np.isfinite(a_z))
+    n = int(bad[0]) if bad.size else a_z.size
+    if n < 2 or 1.0 / dt < MIN_SAMPLE_RATE_HZ:
+        return np.empty(0)
+    return apply_weighting(a_z[:n], 1.0 / dt, "wv")
+
+
+def log_signals(rec: rr.RecordingStream, run) -> None:
+    """Log the CoG acceleration (raw and Wv) and the per-corner signals at full rate."""
+    tr = run.trace
+    rec.log("signals/a_z", rr.SeriesLines(names="a_z raw", colors=(120, 120, 120)), static=True)
+    _send(rec, "signals/a_z", tr.t, tr.a_z)
+    a_wv = weighted_acceleration(tr.a_z, tr.dt)
+    rec.log(
+        "signals/a_wv",
+        rr.SeriesLines(names="a_z Wv-weighted", colors=(148, 103, 189), widths=1.5),
+        static=True,
+    )
+    if a_wv.size:
+        _send(rec, "signals/a_wv", tr.t[: a_wv.size], a_wv)
+    for entity, (field, _, _) in CORNER_SIGNALS.items():
+        rec.log(f"signals/{entity}", corner_series(), static=True)
+        _send(rec, f"signals/{entity}", tr.t, getattr(tr, field))
+
+
+def _changes(values: np.ndarray) -> np.ndarray:
+    """Rows of the finite ``values`` where the value changes, plus the last finite row."""
+    rows = np.flatnonzero(np.isfinite(values))
+    if rows.size == 0:
+        return rows
+    v = values[rows]
+    keep = np.concatenate([[True], v[1:] != v[:-1]])
+    keep[-1] = True
+    return rows[keep]
+
+
+def crossovers_by_corner(crossovers_hz) -> dict[str, np.ndarray]:
+    """Each corner's finite crossover frequencies (Hz) from the ``(4, k)`` inf-padded array."""
+    if crossovers_hz is None:
+        return {}
+    out = {}
+    for c, row in zip(CORNERS, np.asarray(crossovers_hz, dtype=float), strict=True):
+        finite = row[np.isfinite(row)]
+        if finite.size:
+            out[c] = finite
+    return out
+
+
+def log_frequency(rec: rr.RecordingStream, run) -> bool:
+    """Log the STFT estimate per corner and the crossovers as horizontal lines.
+
+    The estimate goes to ``stft/f_est/<corner>`` (NaN samples skipped; a corner with none
+    is not logged); each corner's crossovers go to ``stft/crossover/<corner>`` as constant
+    series sampled at the first and last trace time, which the time-series view draws as
+    horizontal lines across the run.
+
+    Returns
+    -------
+    bool
+        Whether anything was logged.
+    """
+    tr = run.trace
+    logged = False
+    for i, c in enumerate(CORNERS):
+        rows = _changes(tr.f_est[:, i])
+        if rows.size == 0:
+            continue
+        rec.log(
+            f"stft/f_est/{c}",
+            rr.SeriesLines(
+                names=f"{c} f_est", colors=CORNER_RGB[c], interpolation_mode="StepAfter"
+            ),
+            static=True,
+        )
+        _send(rec, f"stft/f_est/{c}", tr.t[rows], tr.f_est[rows, i])
+        logged = True
+    ends = tr.t[[0, -1]] if tr.t.size else np.empty(0)
+    for c, freqs in crossovers_by_corner(run.crossovers_hz).items():
+        if ends.size == 0:
+            break
+        names = [f"{c} crossover {k + 1}: {f:.3f} Hz" for k, f in enumerate(freqs)]
+        rec.log(
+            f"stft/crossover/{c}",
+            rr.SeriesLines(names=names, colors=CORNER_RGB[c], widths=0.75),
+            static=True,
+        )
+        _send(rec, f"stft/crossover/{c}", ends, np.tile(freqs, (2, 1)))
+        logged = True
+    return logged
+
+
+def log_modes(rec: rr.RecordingStream, run) -> None:
+    """Log each corner's controller mode as a state timeline at ``mode/<corner>``.
+
+    Rerun's ``StateChange`` marks the start of a state, so only the first row and the rows
+    where the mode changes are sent; ``StateConfiguration`` lists every mode name, so the
+    timeline's legend has them all even if a run never leaves its first mode.
+    """
+    tr = run.trace
+    names = tr.mode_names or tuple(str(m) for m in range(int(tr.mode.max(initial=0)) + 1))
+    for i, c in enumerate(CORNERS):
+        mode = tr.mode[:, i].astype(np.int64)
+        if mode.size == 0:
+            continue
+        rows = np.flatnonzero(np.concatenate([[True], mode[1:] != mode[:-1]]))
+        rec.log(f"mode/{c}", rr.StateConfiguration(values=list(names)), static=True)
+        state = [names[m] if 0 <= m < len(names) else str(m) for m in mode[rows]]
+        rec.send_columns(
+            f"mode/{c}", indexes=[sim_time(tr.t[rows])], columns=rr.StateChange.columns(state=state)
+        )
+
+
+def kpi_unit(key: str) -> str:
+    """The unit of KPI ``key`` (per-wheel keys ``sigma_fz_fl`` … take their prefix's)."""
+    if key in KPI_UNITS:
+        return KPI_UNITS[key]
+    prefix, _, corner = key.rpartition("_")
+    return KPI_UNITS.get(prefix, "") if corner in CORNERS else ""
+
+
+def format_value(value) -> str:
+    """A KPI value as the document prints it: 6 significant digits for floats."""
+    if isinstance(value, float | np.floating):
+        return f"{float(value):.6g}"
+    return str(value)
+
+
+def identity(run) -> dict:
+    """What was simulated: road, speed (km/h), controller, vehicle, and the error if any."""
+    who = {"road": run.road, "speed_kmh": float(run.speed_kmh), "controller": run.controller,
+           "vehicle": run.vehicle}  # fmt: skip
+    if run.error is not None:
+        who["error"] = str(run.error)
+    return who
+
+
+def kpi_markdown(run) -> str:
+    """The run's identity and KPIs as a Markdown document (two tables)."""
+    who = identity(run)
+    title = f"# {run.controller} on {run.road} at {run.speed_kmh:g} km/h ({run.vehicle})"
+    lines = [title, "", "| field | value |", "| --- | --- |"]
+    lines += [f"| {k} | {format_value(v)} |" for k, v in who.items()]
+    lines.append(f"| status | {'ok' if run.ok else 'failed'} |")
+    lines += ["", "## KPIs over the scored section", ""]
+    if not run.kpis:
+        lines.append("No KPIs: the run failed or scored fewer than two samples.")
+    else:
+        lines += ["| KPI | value | unit |", "| --- | ---: | --- |"]
+        lines += [f"| {k} | {format_value(v)} | {kpi_unit(k)} |" for k, v in run.kpis.items()]
+    return "\n".join(lines) + "\n"
+
+
+def log_kpis(rec: rr.RecordingStream, run) -> None:
+    """Log the identity and KPIs: a Markdown table at ``kpi/summary``, values as AnyValues.
+
+    ``kpi/values`` holds one float per KPI and ``run`` the identity, both static, for
+    programs that read the file back.
+    """
+    rec.log(
+        "kpi/summary",
+        rr.TextDocument(kpi_markdown(run), media_type=rr.MediaType.MARKDOWN),
+        static=True,
+    )
+    values = {k: float(v) for k, v in run.kpis.items() if isinstance(v, int | float)}
+    if values:
+        rec.log("kpi/values", rr.AnyValues(**values), static=True)
+    who = identity(run)
+    who["ok"] = run.ok
+    rec.log("run", rr.AnyValues(**who), static=True)
