@@ -125,7 +125,8 @@ def log_car_shapes(rec: rr.RecordingStream, wheel_radius: float) -> None:
 
 def body_rotation(quat_wxyz: np.ndarray) -> Rotation:
     """The body orientations of quaternions ``(n, 4)`` in MuJoCo's w-x-y-z order."""
-    return Rotation.from_quat(np.asarray(quat_wxyz, dtype=float), scalar_first=True)
+    # reordered by hand: scipy's ``scalar_first`` needs scipy 1.14, the project allows 1.11
+    return Rotation.from_quat(np.asarray(quat_wxyz, dtype=float)[:, [1, 2, 3, 0]])
 
 
 def wheel_poses(run, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
