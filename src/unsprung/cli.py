@@ -14,7 +14,7 @@ from unsprung import __version__
 from unsprung.errors import InputError, SimulationError
 
 #: Sub-command modules, in the order ``unsprung --help`` lists them.
-COMMANDS = ("metrics", "qc", "roads", "run", "replay")
+COMMANDS = ("compare", "run", "replay", "qc", "roads", "metrics", "bench")
 
 
 class Parser(argparse.ArgumentParser):

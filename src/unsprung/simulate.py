@@ -65,6 +65,7 @@ class SimConfig:
     lateral_damping: float = 0.9
     max_steer_rad: float = 0.1
     lateral_control: bool = True
+    patch_lookahead: int = 10
     initial_yaw_rad: float = 0.0
     settle_s: float = 2.5
     max_liftoff_s: float = 1.0
@@ -161,6 +162,13 @@ class FullCarPlant:
         self._grid = SurfaceGrid(road.x, road.y, centre)
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.mocap_quat = self.batch.bind("mocap_quat")
+        k = self.cfg.patch_lookahead
+        self._lookahead_t = np.arange(k) * self.cfg.timestep
+        self._plan_pos = np.zeros((k, self.n_sim, 4, 3))
+        self._plan_quat = np.zeros((k, self.n_sim, 4, 4))
+        self._patch_step = 0
+        hub_vel = [self.model.sensor(f"{c}_hub_vel").adr[0] for c in CORNERS]
+        self._i_hub_vx = np.array(hub_vel)
         patch = [self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS]
         if patch != [0, 1, 2, 3]:
             raise ValueError(f"the ground patches must be the first four mocap bodies, got {patch}")

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from unsprung.csv_input import read_record
 from unsprung.kpi import COMFORT_UNITS, ride_comfort
-from unsprung.records import read_record
 from unsprung.tables import format_table
 from unsprung.weighting import FAMILIES
 

@@ -1,0 +1,235 @@
+"""``unsprung bench``: what a simulated second costs, against MuJoCo's own limit and a scipy peer.
+
+Every figure is the median of repeats in this process (wall clock, ``time.perf_counter``):
+
+- the limit: a bare ``mj_step`` of the car rolling at 60 km/h on a flat plane (the model
+  file as it is), and on the road (``gerotek_fatigue``): the ground patches moved every
+  step as a simulation moves them — the road's physics — with nothing else; for reference
+  also the probe on a MuJoCo heightfield of the envelope and full-radius wheels on the raw
+  road heightfield. The road step is the simulator's own (one car in its batch, patches
+  then ``mj_step``), so the closed loop is compared with exactly the physics it runs;
+- a closed-loop step (one run, passive / UNS / STFT: sensing, control, driver, patches,
+  recording, checks) and its real-time factor;
+- batch throughput of the default comparison's 40 runs (sim-steps per second, wall time);
+- the STFT estimator's update cost per corner;
+- the scipy peer: the linear 7-DOF full car (:mod:`unsprung.full_car_linear`) under UNS
+  integrated by ``solve_ivp`` on the same corner road inputs, its cost per simulated second
+  and its VDV_v beside MuJoCo's on a small-amplitude road (ISO 8608 class A at 60 km/h);
+- peak resident memory of one run and of the default comparison (child processes).
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import mujoco
+import numpy as np
+
+ROAD = "gerotek_fatigue"
+SPEED_KMH = 60.0
+
+
+def _median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def _rolling_data(model, speed: float, x0: float = 5.0):
+    data = mujoco.MjData(model)
+    data.qpos[0], data.qpos[2], data.qvel[0] = x0, 0.55, speed
+    probe = model.geom("fl_probe").size[0]
+    for c in ("fl", "fr", "rl", "rr"):
+        data.qvel[model.joint(f"{c}_spin").dofadr[0]] = speed / probe
+    mujoco.mj_forward(model, data)
+    return data
+
+
+def _steps(model, data, n: int) -> None:
+    for _ in range(n):
+        mujoco.mj_step(model, data)
+
+
+def bare_steps(n: int = 3000, repeats: int = 5) -> dict:
+    """µs per bare step: plane, road patches, heightfield probe, full-radius wheels."""
+    from unsprung.road import load_road
+    from unsprung.simulate import FullCarPlant, SimConfig
+    from unsprung.vehicle import build_car
+
+    speed = SPEED_KMH / 3.6
+    road = load_road(ROAD)
+    out = {}
+    plane, _ = build_car()
+    d = _rolling_data(plane, speed)
+    out["plane_us"] = 1e6 * _median_time(lambda: _steps(plane, d, n), repeats) / n
+    model, info = build_car(road)
+    plant = FullCarPlant(model, info, road, speed, 1, SimConfig())
+    vel = mujoco.mjtStage.mjSTAGE_VEL
+
+    def road_steps():
+        for _ in range(n):
+            plant.update_patches()
+            plant.batch.step(stage=vel)
+
+    out["road_us"] = 1e6 * _median_time(road_steps, repeats) / n
+    for contact, steps in (("hfield-probe", n), ("full-radius", n // 10)):
+        m, _ = build_car(road, contact=contact)
+        dd = _rolling_data(m, speed)
+        key = contact.replace("-", "_") + "_us"
+        out[key] = 1e6 * _median_time(lambda m=m, dd=dd, k=steps: _steps(m, dd, k), 3) / steps
+    return out
+
+
+def closed_loop(repeats: int = 3) -> dict:
+    """µs per closed-loop step of one run, per controller, and the real-time factor."""
+    from unsprung.road import load_road
+    from unsprung.simulate import simulate
+
+    road = load_road(ROAD)
+    out = {}
+    for name in ("passive", "uns", "stft"):
+        per_step = []
+        for _ in range(repeats):
+            run = simulate(road, SPEED_KMH, name)
+            per_step.append(run.wall_time_s / run.trace.t.size)
+        us = 1e6 * statistics.median(per_step)
+        out[f"{name}_us"] = us
+        out[f"{name}_real_time_factor"] = 1e-3 / (us * 1e-6)
+    return out
+
+
+def stft_update(repeats: int = 5, n: int = 2000) -> dict:
+    """µs per STFT update per corner, for one car (4 corners) and a batch of ten."""
+    from unsprung.control.estimators import STFTEstimator
+
+    out = {}
+    for n_sim in (1, 10):
+        est = STFTEstimator()
+        est.reset((n_sim, 4))
+        samples = np.random.default_rng(0).standard_normal((n + est.n, n_sim, 4))
+        for s in samples[: est.n]:
+            est.push(s)
+
+        def push(est=est, samples=samples):
+            for s in samples[est.n :]:
+                est.push(s)
+
+        out[f"stft_per_corner_us_{n_sim}car"] = 1e6 * _median_time(push, repeats) / n / (4 * n_sim)
+    return out
+
+
+def scipy_peer() -> dict:
+    """The linear 7-DOF car under UNS by solve_ivp, against MuJoCo on ISO 8608 class A."""
+    from unsprung import kpi
+    from unsprung.full_car_linear import from_car, simulate_uns
+    from unsprung.road import load_road
+    from unsprung.simulate import simulate
+    from unsprung.vehicle import C_A, build_car
+
+    road = load_road("iso8608_a")
+    run = simulate(road, SPEED_KMH, "uns")
+    tr, info = run.trace, run.info
+    model, _ = build_car()
+    lin = from_car(model, info)
+    speed = SPEED_KMH / 3.6
+    # corner road inputs: the wheel-centre surface below each corner's track, less R
+    centre = road.envelope(info.wheel_radius)
+    tracks = np.array([centre[np.argmin(np.abs(road.y - y))] for y in info.corner_y])
+    x0 = tr.pos[0, 0]
+    t = tr.t - tr.t[0]
+
+    def z_r(time):
+        return np.array(
+            [np.interp(x0 + info.corner_x[i] + speed * time, road.x, tracks[i]) for i in range(4)]
+        )
+
+    def zr_dot(time, h=1e-4):
+        return (z_r(time + h) - z_r(time - h)) / (2 * h)
+
+    start = time.perf_counter()
+    acc = simulate_uns(lin, t, z_r, zr_dot, C_A)
+    wall = time.perf_counter() - start
+    sl = tr.scored
+    fs = 1.0 / tr.dt
+    return {
+        "peer_s_per_sim_s": wall / t[-1],
+        "mujoco_s_per_sim_s": run.wall_time_s / t[-1],
+        "peer_vdv_v": kpi.ride_comfort(acc[sl], fs)["vdv_v"],
+        "mujoco_vdv_v": run.kpis["vdv_v"],
+    }
+
+
+_PEAK_RSS = "\nimport resource; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+
+
+def _child(code: str) -> list[str]:
+    """Run ``code`` in a fresh interpreter; its output lines, the last its peak RSS (KiB)."""
+    proc = subprocess.run(
+        [sys.executable, "-c", code + _PEAK_RSS], capture_output=True, text=True, check=True
+    )
+    return proc.stdout.strip().splitlines()
+
+
+def batch_and_memory(out_dir: str, full: bool) -> dict:
+    """The default comparison's throughput (in a child process) and peak memory."""
+    code = f"""
+import time
+from pathlib import Path
+from unsprung.compare import CompareSettings, run_compare
+t = time.perf_counter()
+r = run_compare(CompareSettings(out=Path({out_dir!r}), rrd=True))
+print('RESULT', time.perf_counter() - t, r.sim_steps, sum(r.files.values()), max(r.files.values()))
+"""
+    one = _child(f"from unsprung.simulate import simulate; simulate({ROAD!r}, 10.0, 'stft')")
+    out = {"one_run_peak_rss_mb": int(one[-1]) / 1024.0}
+    if not full:
+        return out
+    lines = _child(code)
+    result = next(line for line in lines if line.startswith("RESULT")).split()
+    out.update(
+        compare_wall_s=float(result[1]),
+        compare_sim_steps=int(result[2]),
+        compare_steps_per_s=int(result[2]) / float(result[1]),
+        compare_bytes=int(result[3]),
+        compare_largest_file_bytes=int(result[4]),
+        compare_peak_rss_mb=int(lines[-1]) / 1024.0,
+        threads=os.cpu_count(),
+    )
+    return out
+
+
+def run_bench(full: bool = True, out_dir: str = "results/bench") -> dict:
+    """Every figure and ratio of the module docstring."""
+    res: dict = {"cpus": os.cpu_count()}
+    res.update(bare_steps())
+    res.update(closed_loop())
+    res.update(stft_update())
+    res.update(scipy_peer())
+    res.update(batch_and_memory(out_dir, full))
+    res["ratio_closed_loop_uns_to_bare_road"] = res["uns_us"] / res["road_us"]
+    res["ratio_closed_loop_uns_to_bare_plane"] = res["uns_us"] / res["plane_us"]
+    res["ratio_peer_to_mujoco_per_sim_s"] = res["peer_s_per_sim_s"] / res["mujoco_s_per_sim_s"]
+    if full:
+        threads = res["threads"]
+        res["ratio_batch_to_threads_road_rate"] = res["compare_steps_per_s"] / (
+            threads * 1e6 / res["road_us"]
+        )
+    return res
+
+
+def format_bench(res: dict) -> str:
+    """The benchmark as a table."""
+    rows = [(k, v) for k, v in res.items()]
+    width = max(len(k) for k, _ in rows)
+    lines = []
+    for k, v in rows:
+        text = f"{v:12.4g}" if isinstance(v, float) else f"{v!s:>12s}"
+        lines.append(f"{k:{width}s}  {text}")
+    return "\n".join(lines)

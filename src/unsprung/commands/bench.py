@@ -1,0 +1,31 @@
+"""``unsprung bench``: the cost of a simulated second, against MuJoCo's limit and a scipy peer."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="benchmark: bare step, closed loop, batch, STFT, scipy peer")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="skip the default comparison (the batch throughput and its memory)",
+    )
+    p.add_argument(
+        "--out",
+        default="results/bench",
+        metavar="DIR",
+        help="where the benchmark's comparison writes its outputs",
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from unsprung.bench import format_bench, run_bench
+
+    res = run_bench(full=not args.quick, out_dir=args.out)
+    print(json.dumps(res) if args.json else format_bench(res))
+    return 0
