@@ -174,17 +174,27 @@ class FullCarPlant:
             raise ValueError(f"the ground patches must be the first four mocap bodies, got {patch}")
 
     def update_patches(self) -> None:
-        """Move each ground patch under its probe (see :mod:`unsprung.contact`)."""
+        """Put each ground patch under its probe for the coming step (:mod:`unsprung.contact`).
+
+        Patches are planned ``patch_lookahead`` steps at a time, for probe positions
+        extrapolated at their current speed along x, and copied in step by step: one
+        vectorised plan every few steps costs less Python than one per step.
+        """
+        k = self._patch_step % self.cfg.patch_lookahead
+        if k == 0:
+            self._plan_patches()
+        self.mocap_pos[...] = self._plan_pos[k]
+        self.mocap_quat[...] = self._plan_quat[k]
+        self._patch_step += 1
+
+    def _plan_patches(self) -> None:
         xy = self.sensordata[:, self._i_wheel_xy]  # (n_sim, 4, 2), positions now
-        travel = self.cfg.timestep * self.qvel[:, 0:1]
+        vx = self.sensordata[:, self._i_hub_vx]  # (n_sim, 4), the probes' speed along x
+        x = xy[..., 0] + self._lookahead_t[:, None, None] * vx  # (K, n_sim, 4)
+        y = np.broadcast_to(xy[..., 1], x.shape)
+        travel = self.cfg.timestep * vx
         write_patches(
-            self._grid,
-            xy[..., 0],
-            xy[..., 1],
-            travel,
-            self.info.probe_radius,
-            self.mocap_pos,
-            self.mocap_quat,
+            self._grid, x, y, travel, self.info.probe_radius, self._plan_pos, self._plan_quat
         )
 
     def _lateral_gains(self) -> None:
