@@ -9,7 +9,8 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
   road heightfield. The road step is the simulator's own (one car in its batch, patches
   then ``mj_step``), so the closed loop is compared with exactly the physics it runs;
 - a closed-loop step (one run, passive / UNS / STFT: sensing, control, driver, patches,
-  recording, checks) and its real-time factor;
+  recording, checks; the stepping loop, without building the model) and its real-time
+  factor;
 - batch throughput of the default comparison's 40 runs (sim-steps per second, wall time);
 - the STFT estimator's update cost per corner;
 - the scipy peer: the linear 7-DOF full car (:mod:`unsprung.full_car_linear`) under UNS
@@ -59,8 +60,9 @@ def _steps(model, data, n: int) -> None:
 
 def bare_steps(n: int = 3000, repeats: int = 5) -> dict:
     """µs per bare step: plane, road patches, heightfield probe, full-radius wheels."""
+    from unsprung.plant import FullCarPlant
     from unsprung.road import load_road
-    from unsprung.simulate import FullCarPlant, SimConfig
+    from unsprung.simulate import SimConfig
     from unsprung.vehicle import build_car
 
     speed = SPEED_KMH / 3.6
@@ -70,7 +72,7 @@ def bare_steps(n: int = 3000, repeats: int = 5) -> dict:
     d = _rolling_data(plane, speed)
     out["plane_us"] = 1e6 * _median_time(lambda: _steps(plane, d, n), repeats) / n
     model, info = build_car(road)
-    plant = FullCarPlant(model, info, road, speed, 1, SimConfig())
+    plant = FullCarPlant(model, info, [road], [speed], SimConfig())
     vel = mujoco.mjtStage.mjSTAGE_VEL
 
     def road_steps():
@@ -98,7 +100,7 @@ def closed_loop(repeats: int = 3) -> dict:
         per_step = []
         for _ in range(repeats):
             run = simulate(road, SPEED_KMH, name)
-            per_step.append(run.wall_time_s / run.trace.t.size)
+            per_step.append(run.loop_wall_s / run.trace.t.size)
         us = 1e6 * statistics.median(per_step)
         out[f"{name}_us"] = us
         out[f"{name}_real_time_factor"] = 1e-3 / (us * 1e-6)

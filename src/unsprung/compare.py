@@ -1,9 +1,10 @@
 """The comparison: roads × speeds × controllers, batched per road and speed, with its outputs.
 
 :func:`run_compare` checks every name first (roads, speeds, controllers, vehicle), then
-runs one batch per (road, speed) and after each batch rewrites — atomically, so an
-interrupt leaves the completed outputs whole — ``kpis.csv``, ``results.json``,
-``summary.md`` and the figures, and writes each run's recording ``runs/…​.rrd``. A run that
+runs one batch per speed (every road and controller) and after each batch rewrites —
+atomically, so an interrupt leaves the completed outputs whole — ``kpis.csv``,
+``results.json``, ``summary.md`` and the figures, and writes each run's recording
+``runs/<road>_<speed>_<controller>.rrd``. A run that
 fails keeps its row with the reason; the others go on.
 """
 
@@ -24,7 +25,7 @@ from unsprung import __version__
 from unsprung.control.registry import get_law
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_text
-from unsprung.simulate import SimConfig, check_speed, simulate_batch
+from unsprung.simulate import Case, SimConfig, check_speed, simulate_cases
 from unsprung.vehicle import CORNERS, VEHICLES
 
 DEFAULT_ROADS = (
@@ -199,29 +200,29 @@ def run_compare(
     t0 = time.perf_counter()
     steps = 0
     extra: dict = {"crossovers_hz": {}}
-    batches = [(road, speed) for road in roads for speed in settings.speeds]
-    for b, (road, speed) in enumerate(batches):
-        label = f"[{b + 1}/{len(batches)}] {road.name} {speed:g} km/h"
+    # one batch per speed: every road and controller together (the model is the same for
+    # every road), so the Python cost of a step is shared by all the cars of that speed
+    for b, speed in enumerate(settings.speeds):
+        label = f"[{b + 1}/{len(settings.speeds)}] {speed:g} km/h, {len(roads)} roads"
 
         def report(frac, label=label, b=b):
             if progress:
-                progress(label, (b + frac) / len(batches))
+                progress(label, (b + frac) / len(settings.speeds))
 
-        runs = simulate_batch(
-            road, speed, list(settings.controllers), settings.vehicle, settings.config, report
-        )
-        for run in runs:
+        cases = [Case(road, speed, c) for road in roads for c in settings.controllers]
+        runs = simulate_cases(cases, settings.vehicle, settings.config, report)
+        for run, case in zip(runs, cases, strict=True):
             steps += run.trace.t.size
             rows.append(run_row(run))
             if run.crossovers_hz is not None:
                 extra["crossovers_hz"][run.controller] = _json_crossovers(run.crossovers_hz)
             if runs_dir is not None:
-                _record(run, road, runs_dir)
+                _record(run, case.road, runs_dir)
         extra["wall_time_s"] = time.perf_counter() - t0
         extra["sim_steps"] = steps
         _write_tables(settings, rows, extra)
         if progress:
-            progress(label + " done", (b + 1) / len(batches))
+            progress(label + " done", (b + 1) / len(settings.speeds))
     files = {p.name: p.stat().st_size for p in sorted(out.glob("*")) if p.is_file()}
     if runs_dir is not None:
         files.update({f"runs/{p.name}": p.stat().st_size for p in sorted(runs_dir.glob("*.rrd"))})

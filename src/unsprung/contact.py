@@ -65,12 +65,52 @@ class SurfaceGrid:
         return h, slope_x / self.dx, (c2 + c3 * fx) / self.dy
 
 
-def write_patches(grid: SurfaceGrid, x, y, travel, probe_radius: float, pos, quat) -> None:
+class MultiSurfaceGrid:
+    """Several :class:`SurfaceGrid` s in one table, one per simulation of a batch.
+
+    ``sim_grid[i]`` is the grid of simulation i. Lookups take coordinates of shape
+    ``(..., n_sim, *trailing)``; every per-grid constant is gathered per simulation once,
+    shaped to broadcast against them, so one gather serves the whole batch whatever road
+    each car is on.
+    """
+
+    def __init__(self, grids: list[SurfaceGrid], sim_grid, trailing: int = 2):
+        sim_grid = np.asarray(sim_grid, dtype=np.intp)
+        sizes = np.array([g.coef.shape[0] for g in grids])
+        offsets = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+        self.coef = np.concatenate([g.coef for g in grids]) if len(grids) > 1 else grids[0].coef
+        shape = (sim_grid.size,) + (1,) * trailing  # broadcast against (..., n_sim, 4, 2)
+
+        def per_sim(values):
+            return np.asarray(values, dtype=float)[sim_grid].reshape(shape)
+
+        self.x0 = per_sim([g.x0 for g in grids])
+        self.y0 = per_sim([g.y0 for g in grids])
+        self.inv_dx = 1.0 / per_sim([g.dx for g in grids])
+        self.inv_dy = 1.0 / per_sim([g.dy for g in grids])
+        self.dy = per_sim([g.dy for g in grids])
+        self._u_max = per_sim([g._u_max for g in grids])
+        self._v_max = per_sim([g._v_max for g in grids])
+        self._row = np.asarray([g.nx - 1 for g in grids])[sim_grid].reshape(shape)
+        self._offset = offsets[sim_grid].reshape(shape)
+
+    def _cells(self, x, y):
+        u = np.minimum(np.maximum((x - self.x0) * self.inv_dx, 0.0), self._u_max)
+        v = np.minimum(np.maximum((y - self.y0) * self.inv_dy, 0.0), self._v_max)
+        ix = u.astype(np.intp)
+        iy = v.astype(np.intp)
+        c = self.coef[self._offset + iy * self._row + ix]
+        return c, u - ix, v - iy
+
+
+def write_patches(grid, x, y, travel, probe_radius: float, pos, quat) -> None:
     """Put each probe's plane on the secant of C over its coming step (module docstring).
 
     Parameters
     ----------
-    x, y : ndarray, shape (n_sim, n_probe)
+    grid : SurfaceGrid or MultiSurfaceGrid
+        The wheel-centre surface (one per simulation for a multi-grid).
+    x, y : ndarray, shape (..., n_sim, n_probe)
         Probe centres now, m.
     travel : ndarray, broadcastable to x
         Travel along x over the coming step, m (v·dt).
@@ -83,7 +123,7 @@ def write_patches(grid: SurfaceGrid, x, y, travel, probe_radius: float, pos, qua
     c0, c1, c2, c3 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
     h = c0 + c2 * fy + (c1 + c3 * fy) * fx
     g_x = (h[..., 1] - h[..., 0]) / d
-    g_y = ((c2 + c3 * fx) * (0.5 / grid.dy)).sum(axis=-1)
+    g_y = ((c2 + c3 * fx) * (0.5 / grid.dy)).sum(axis=-1)  # mean of the two ends' slopes
     norm = np.sqrt(1.0 + g_x * g_x + g_y * g_y)
     pos[..., 0] = x + 0.5 * d
     pos[..., 1] = y

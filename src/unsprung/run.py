@@ -23,6 +23,7 @@ the front axle entering the scored section to the rear axle leaving it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -75,7 +76,8 @@ class Run:
     info: CarInfo
     error: SimulationError | None = None
     kpis: dict = field(default_factory=dict)
-    wall_time_s: float = float("nan")
+    wall_time_s: float = float("nan")  # the batch's wall time shared out per run, s
+    loop_wall_s: float = float("nan")  # the batch's stepping loop alone, s
     crossovers_hz: np.ndarray | None = None
 
     @property
@@ -102,19 +104,19 @@ def _scored_rows(x_cog: np.ndarray, info: CarInfo, road) -> slice:
 def build_trace(plant, i: int) -> Trace:
     """The named signals of simulation ``i`` of a finished :class:`FullCarPlant`."""
     rec, info, cfg = plant.recorder, plant.info, plant.cfg
-    n = rec.rows
-    qpos, qvel = rec.qpos[:n, i], rec.qvel[:n, i]
-    sd, ctrl = rec.sensordata[:n, i], rec.ctrl[:n, i]
+    n = min(rec.rows, int(math.ceil(plant.n_control[i] / cfg.record_every)))
+    qpos = rec.qpos[:n, i]
+    vel = rec.qvel[:n, i].astype(float)  # columns: vx, suspension rates (4), tyre rates (4)
+    sd = rec.sensors[:n, i].astype(float)  # 16 corner signals, CoG acceleration, wheel z (4)
+    ctrl = rec.ctrl[:n, i].astype(float)  # suspension forces (4), motor torques (4)
     g = info.gravity
-    sensed = sd[:, plant._i_sense].reshape(n, 4, 4)
-    q_tyre, v_tyre = qpos[:, plant._q_tyre], qvel[:, plant._v_tyre]
-    f_z = info.f_z0 + info.k_t * q_tyre + info.c_t * v_tyre
+    sensed = sd[:, :16].reshape(n, 4, 4)
+    f_z = info.f_z0 + info.k_t * qpos[:, plant._q_tyre] + info.c_t * vel[:, 5:9]
     spin = np.array([plant.model.joint(f"{c}_spin").qposadr[0] for c in CORNERS])
     steer = np.array([plant.model.joint(f"{c}_steer").qposadr[0] for c in ("fl", "fr")])
-    dt = cfg.control_dt * cfg.record_every
     quat = qpos[:, 3:7]
     roll, pitch, yaw = _euler(quat)
-    controller = next(g_.controller for g_ in plant.groups_of(i))
+    controller = plant.groups_of(i)[0].controller
     return Trace(
         t=(np.arange(n) * cfg.record_every + 1) * cfg.control_dt,
         pos=qpos[:, 0:3].copy(),
@@ -122,26 +124,26 @@ def build_trace(plant, i: int) -> Trace:
         roll=roll,
         pitch=pitch,
         yaw=yaw,
-        a_z=sd[:, plant._i_cog_acc] - g,
+        a_z=sd[:, 16] - g,
         zs_dot=sensed[:, 0].copy(),
         zs_ddot=sensed[:, 1] - g,
         zu_dot=sensed[:, 2].copy(),
         zu_ddot=sensed[:, 3] - g,
         stroke=-qpos[:, plant._q_susp],
-        stroke_dot=-qvel[:, plant._v_susp],
-        f_c=ctrl[:, plant._a_damper].copy(),
+        stroke_dot=-vel[:, 1:5],
+        f_c=ctrl[:, 0:4].copy(),
         f_z=f_z,
         liftoff=f_z < cfg.liftoff_fraction * info.f_z0,
         mode=rec.mode[:n, i].copy(),
         f_est=rec.f_est[:n, i].astype(float),
-        wheel_z=sd[:, plant._i_wheel_xy[:, 0] + 2],
+        wheel_z=sd[:, 17:21].copy(),
         wheel_angle=qpos[:, spin] * (info.probe_radius / info.wheel_radius),
-        speed=qvel[:, 0].copy(),
+        speed=vel[:, 0].copy(),
         lateral=qpos[:, 1].copy(),
-        motor_torque=ctrl[:, plant._a_motor].copy(),
+        motor_torque=ctrl[:, 4:8].copy(),
         steer=qpos[:, steer].copy(),
-        scored=_scored_rows(qpos[:, 0], info, plant.road),
-        dt=dt,
+        scored=_scored_rows(qpos[:, 0], info, plant.roads[i]),
+        dt=cfg.control_dt * cfg.record_every,
         mode_names=controller.mode_names,
     )
 

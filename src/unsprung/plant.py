@@ -1,0 +1,335 @@
+"""The full car as the shared loop's plant: sensing, actuation, driver, ground patches.
+
+:class:`FullCarPlant` holds one ``mujoco.batch.Batch`` of cars — each on its own road at
+its own speed — and gives the loop of :mod:`unsprung.loop` what it needs: the corner state
+(:meth:`FullCarPlant.sense`), the suspension forces (:meth:`~FullCarPlant.actuate`) and one
+control period of physics (:meth:`~FullCarPlant.advance`: driver, ground patches, steps,
+recording, health checks). :class:`Recorder` keeps the raw rows the traces are built from.
+See :mod:`unsprung.simulate` for the settings and their defaults.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from unsprung.contact import MultiSurfaceGrid, SurfaceGrid, write_patches
+from unsprung.control.state import CornerState
+from unsprung.errors import SimulationError
+from unsprung.vehicle import CORNERS, CarInfo
+
+if TYPE_CHECKING:
+    from unsprung.simulate import SimConfig
+
+
+def _joint_index(model, kind: str, attr: str) -> np.ndarray:
+    return np.array([getattr(model.joint(f"{c}_{kind}"), attr)[0] for c in CORNERS])
+
+
+def surface_grid(road, wheel_radius: float) -> SurfaceGrid:
+    """The wheel-centre surface ``envelope(R) + R`` of ``road`` as a grid, built once per road."""
+    cache = road.__dict__.setdefault("_surface_grids", {})
+    if wheel_radius not in cache:
+        cache[wheel_radius] = SurfaceGrid(
+            road.x, road.y, road.envelope(wheel_radius) + wheel_radius
+        )
+    return cache[wheel_radius]
+
+
+class FullCarPlant:
+    """Plant of the shared loop: ``n_sim`` cars, each on its own road at its own speed.
+
+    Parameters
+    ----------
+    roads : sequence of Road
+        Simulation i's road (the model is the same for every road with the default
+        ``tangent`` contact, since roads reach the physics only through the ground patches).
+    speeds : array_like
+        Simulation i's target speed, m/s.
+    """
+
+    n_corner = 4
+
+    def __init__(
+        self,
+        model,
+        info: CarInfo,
+        roads: Sequence,
+        speeds,
+        cfg: SimConfig,
+        contact: str = "tangent",
+    ):
+        self.model, self.info, self.cfg = model, info, cfg
+        self.roads = list(roads)
+        self.contact = contact
+        n_sim = len(self.roads)
+        self.n_sim = n_sim
+        self.speed = np.broadcast_to(np.asarray(speeds, dtype=float), (n_sim,)).copy()
+        self.dt_control = cfg.control_dt
+        threads = cfg.nthread or min(n_sim, os.cpu_count() or 1)
+        self.batch = mujoco.batch.Batch(model, n_sim, nthread=threads, persistent=True)
+        self.qpos = self.batch.bind("qpos")
+        self.qvel = self.batch.bind("qvel")
+        self.ctrl = self.batch.bind("ctrl")
+        self.sensordata = self.batch.bind("sensordata")
+        self._index(model)
+        # sensed signals live in one buffer; CornerState fields are views of its rows
+        self._sense = np.zeros((n_sim, 7, 4))
+        self._sense_sensors = self._sense[:, 0:4].reshape(n_sim, 16)  # a view: rows 0–3
+        self.state = CornerState(*(self._sense[:, j] for j in range(7)))
+        self.mode = np.zeros((n_sim, 4), dtype=np.int8)
+        self.f_est = np.full((n_sim, 4), np.nan)
+        self._integral = np.zeros(n_sim)
+        self.errors: list[SimulationError | None] = [None] * n_sim
+        self._liftoff_s = np.zeros((n_sim, 4))
+        self._warnings = np.zeros(n_sim, dtype=np.int64)
+        width = np.array([r.y[-1] - r.y[0] for r in self.roads])
+        self._half_width = 0.5 * width - np.max(np.abs(info.corner_y))
+        self._lateral_gains()
+        if contact == "tangent":
+            self._init_patches()
+        self._place_cars()
+        self._all_active_until = int(self.n_control.min())
+
+    def _index(self, model) -> None:
+        sensor = [
+            model.sensor(f"{c}_{q}")
+            for q in ("body_vel", "body_acc", "hub_vel", "hub_acc")
+            for c in CORNERS
+        ]
+        self._i_sense = np.array([s.adr[0] + 2 for s in sensor])  # z components, 4 × 4
+        self._i_cog_acc = model.sensor("body_acc").adr[0] + 2
+        pos = [model.sensor(f"{c}_wheel_pos").adr[0] for c in CORNERS]
+        self._i_wheel_xy = np.array([[a, a + 1] for a in pos])
+        self._q_susp = _joint_index(model, "susp", "qposadr")
+        self._v_susp = _joint_index(model, "susp", "dofadr")
+        self._q_tyre = _joint_index(model, "tyre", "qposadr")
+        self._v_tyre = _joint_index(model, "tyre", "dofadr")
+        self._a_damper = np.array([model.actuator(f"{c}_damper_act").id for c in CORNERS])
+        self._a_motor = np.array([model.actuator(f"{c}_motor").id for c in CORNERS])
+        self._a_steer = np.array([model.actuator(f"{c}_steer_act").id for c in ("fl", "fr")])
+        self._f_lo = model.actuator_ctrlrange[self._a_damper, 0]
+        self._f_hi = model.actuator_ctrlrange[self._a_damper, 1]
+        info, cfg = self.info, self.cfg
+        self.torque_cap = np.minimum(
+            cfg.torque_cap_fraction * cfg.friction * info.f_z0 * info.wheel_radius,
+            model.actuator_ctrlrange[self._a_motor, 1],
+        )
+
+    def _init_patches(self) -> None:
+        info = self.info
+        distinct = list({id(r): r for r in self.roads}.values())
+        index = {id(r): i for i, r in enumerate(distinct)}
+        grids = [surface_grid(r, info.wheel_radius) for r in distinct]
+        self._grid = MultiSurfaceGrid(grids, [index[id(r)] for r in self.roads])
+        self.mocap_pos = self.batch.bind("mocap_pos")
+        self.mocap_quat = self.batch.bind("mocap_quat")
+        k = self.cfg.patch_lookahead
+        self._lookahead_t = np.arange(k) * self.cfg.timestep
+        self._plan_pos = np.zeros((k, self.n_sim, 4, 3))
+        self._plan_quat = np.zeros((k, self.n_sim, 4, 4))
+        self._patch_step = 0
+        hub_vel = [self.model.sensor(f"{c}_hub_vel").adr[0] for c in CORNERS]
+        self._i_hub_vx = np.array(hub_vel)
+        patch = [self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS]
+        if patch != [0, 1, 2, 3]:
+            raise ValueError(f"the ground patches must be the first four mocap bodies, got {patch}")
+
+    def update_patches(self) -> None:
+        """Put each ground patch under its probe for the coming step (:mod:`unsprung.contact`).
+
+        Patches are planned ``patch_lookahead`` steps at a time, for probe positions
+        extrapolated at their current speed along x, and copied in step by step: one
+        vectorised plan every few steps costs less Python than one per step.
+        """
+        k = self._patch_step % self.cfg.patch_lookahead
+        if k == 0:
+            self._plan_patches()
+        self.mocap_pos[...] = self._plan_pos[k]
+        self.mocap_quat[...] = self._plan_quat[k]
+        self._patch_step += 1
+
+    def _plan_patches(self) -> None:
+        xy = self.sensordata[:, self._i_wheel_xy]  # (n_sim, 4, 2), positions now
+        vx = self.sensordata[:, self._i_hub_vx]  # (n_sim, 4), the probes' speed along x
+        x = xy[..., 0] + self._lookahead_t[:, None, None] * vx  # (K, n_sim, 4)
+        y = np.broadcast_to(xy[..., 1], x.shape)
+        travel = self.cfg.timestep * vx
+        write_patches(
+            self._grid, x, y, travel, self.info.probe_radius, self._plan_pos, self._plan_quat
+        )
+
+    def _lateral_gains(self) -> None:
+        # kinematic bicycle: ÿ = (v²/L) δ; δ = −k_y y − k_ψ ψ gives ω_n² = k_y v²/L and
+        # 2ζω_n = k_ψ v / L
+        w = 2 * math.pi * self.cfg.lateral_freq_hz
+        wheelbase, v = self.info.wheelbase, self.speed
+        self._k_y = w * w * wheelbase / (v * v)
+        self._k_psi = 2 * self.cfg.lateral_damping * w * wheelbase / v
+
+    def _place_cars(self) -> None:
+        info, v = self.info, self.speed
+        start = np.array([r.scored_start_m for r in self.roads])
+        end = np.array([r.scored_end_m for r in self.roads])
+        lead = np.maximum(5.0, self.cfg.settle_s * v)
+        x_front = np.maximum(start - lead, 1.0 + info.wheelbase)
+        x_cog = x_front - info.front_axle_x
+        self.batch.reset()
+        self.qpos[:, 0] = x_cog
+        ground = np.array([float(r.height(x, 0.0)) for r, x in zip(self.roads, x_cog, strict=True)])
+        self.qpos[:, 2] = info.cog_height + ground
+        yaw = self.cfg.initial_yaw_rad
+        self.qpos[:, 3:7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        self.qvel[:, 0] = v * np.cos(yaw)
+        self.qvel[:, 1] = v * np.sin(yaw)
+        spin = _joint_index(self.model, "spin", "dofadr")
+        self.qvel[:, spin] = (v / info.probe_radius)[:, None]
+        self.batch.forward()
+        if self.contact == "tangent":
+            self.update_patches()
+            self.batch.forward()
+        self.x_start = x_cog
+        self.t_end = (end + 0.5 - (x_cog + info.rear_axle_x)) / v
+        cfg = self.cfg
+        self.n_control = np.ceil(self.t_end / cfg.control_dt).astype(int)  # per simulation
+        self.n_steps = int(self.n_control.max()) * cfg.control_every
+
+    # --- the loop's plant interface ------------------------------------------------------
+
+    def sense(self) -> CornerState:
+        buf = self._sense
+        np.take(self.sensordata, self._i_sense, axis=1, out=self._sense_sensors)
+        buf[:, 1:4:2] -= self.info.gravity  # proper acceleration → world vertical acceleration
+        np.take(self.qpos, self._q_susp, axis=1, out=buf[:, 4])
+        np.take(self.qvel, self._v_susp, axis=1, out=buf[:, 5])
+        np.take(self.qpos, self._q_tyre, axis=1, out=buf[:, 6])
+        # hub travel up is stroke down; tread travel up is tyre compression (z_u − z_r falls)
+        buf[:, 4:7] *= -1.0
+        return self.state
+
+    def actuate(self, f_c: np.ndarray) -> None:
+        # the actuator saturates: clip here, so the force recorded is the force applied
+        np.minimum(np.maximum(f_c, self._f_lo, out=f_c), self._f_hi, out=f_c)
+        self.ctrl[:, self._a_damper] = f_c
+
+    def drive(self) -> None:
+        """Speed and lateral control (called every ``driver_every`` control steps)."""
+        cfg, info = self.cfg, self.info
+        dt = cfg.control_dt * cfg.driver_every
+        error = self.speed - self.qvel[:, 0]
+        w = cfg.speed_bandwidth_rad_s
+        self._integral = np.clip(self._integral + error * dt, -2.0, 2.0)
+        force = info.total_mass * (2 * w * error + w * w * self._integral)
+        torque = np.clip(force[:, None] * info.wheel_radius / 4, -self.torque_cap, self.torque_cap)
+        self.ctrl[:, self._a_motor] = torque
+        qw, qx, qy, qz = (self.qpos[:, 3 + i] for i in range(4))
+        yaw = np.arctan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+        if cfg.lateral_control:
+            steer = -self._k_y * self.qpos[:, 1] - self._k_psi * yaw
+            self.ctrl[:, self._a_steer] = np.clip(steer, -cfg.max_steer_rad, cfg.max_steer_rad)[
+                :, None
+            ]
+
+    def advance(self, k: int) -> None:
+        cfg = self.cfg
+        if k % cfg.driver_every == 0:
+            self.drive()
+        vel = mujoco.mjtStage.mjSTAGE_VEL
+        # a car that has driven off its scored section stops; the others go on
+        ids = None if k < self._all_active_until else np.flatnonzero(self.n_control > k)
+        if self.contact == "tangent":
+            for _ in range(cfg.control_every):  # patches follow the wheels every physics step
+                self.update_patches()
+                self.batch.step(ids, stage=vel)
+        else:
+            self.batch.step(ids, nstep=cfg.control_every, stage=vel)
+        if k % cfg.record_every == 0:
+            self.recorder.record(k // cfg.record_every, self)
+        if k % cfg.check_every == cfg.check_every - 1:
+            self.check((k + 1) * cfg.control_dt)
+
+    # --- health checks -------------------------------------------------------------------
+
+    def check(self, t: float) -> None:
+        """Record the first failure of each simulation: NaN, warning, lift-off, off the road."""
+        cfg = self.cfg
+        finite = np.all(np.isfinite(self.qpos), axis=1)
+        warnings = self.batch.warning[:, :, 1].sum(axis=1)
+        new_warning = warnings > self._warnings
+        self._warnings = warnings
+        f_z = self.tyre_load()
+        off = f_z < cfg.liftoff_fraction * self.info.f_z0
+        span = cfg.check_every * cfg.control_dt
+        self._liftoff_s = np.where(off, self._liftoff_s + span, 0.0)
+        half_width = self._half_width
+        for i in range(self.n_sim):
+            if self.errors[i] is not None or t > self.n_control[i] * cfg.control_dt:
+                continue
+            reason = None
+            if not finite[i]:
+                reason = "state is not finite (NaN or inf)"
+            elif new_warning[i]:
+                kinds = np.flatnonzero(self.batch.warning[i, :, 1])
+                names = ", ".join(mujoco.mjtWarning(int(j)).name for j in kinds)
+                reason = f"MuJoCo warning ({names})"
+            elif np.any(self._liftoff_s[i] > cfg.max_liftoff_s):
+                c = CORNERS[int(np.argmax(self._liftoff_s[i]))]
+                reason = f"wheel {c} off the ground for over {cfg.max_liftoff_s:g} s"
+            elif abs(self.qpos[i, 1]) > half_width[i] - 0.05:
+                reason = f"left the road (lateral offset {self.qpos[i, 1]:+.2f} m)"
+            if reason:
+                self.errors[i] = SimulationError(reason, t, i)
+
+    def groups_of(self, i: int):
+        """The controller group that drives simulation ``i``."""
+        return [g for g in self.groups if i in range(*g.rows.indices(self.n_sim))]
+
+    def tyre_load(self) -> np.ndarray:
+        """Tyre load F_z per corner (N): spring force plus the mass below the spring."""
+        info = self.info
+        q = self.qpos[:, self._q_tyre]
+        qd = self.qvel[:, self._v_tyre]
+        return info.f_z0 + info.k_t * q + info.c_t * qd
+
+
+class Recorder:
+    """Preallocated rows of every recorded step, only the columns the traces use.
+
+    Positions (``qpos``) are kept in double precision; velocities, sensor readings and
+    controls in single precision (7 significant digits, beyond any KPI's 4), which halves a
+    long batch's memory. The named signals are built afterwards (:mod:`unsprung.run`).
+    """
+
+    def __init__(self, plant: FullCarPlant, n_rows: int):
+        n, model = plant.n_sim, plant.model
+        self.n_rows = n_rows
+        #: qvel columns: forward speed, suspension rates, tyre rates
+        self.vel_index = np.concatenate(([0], plant._v_susp, plant._v_tyre))
+        #: sensordata columns: the 16 corner z signals, CoG acceleration, wheel-centre heights
+        self.sensor_index = np.concatenate(
+            (plant._i_sense, [plant._i_cog_acc], plant._i_wheel_xy[:, 0] + 2)
+        )
+        #: ctrl columns: suspension forces, motor torques
+        self.ctrl_index = np.concatenate((plant._a_damper, plant._a_motor))
+        self.qpos = np.zeros((n_rows, n, model.nq))
+        self.qvel = np.zeros((n_rows, n, self.vel_index.size), dtype=np.float32)
+        self.sensors = np.zeros((n_rows, n, self.sensor_index.size), dtype=np.float32)
+        self.ctrl = np.zeros((n_rows, n, self.ctrl_index.size), dtype=np.float32)
+        self.mode = np.zeros((n_rows, n, 4), dtype=np.int8)
+        self.f_est = np.zeros((n_rows, n, 4), dtype=np.float32)
+        self.rows = 0
+
+    def record(self, row: int, plant: FullCarPlant) -> None:
+        self.qpos[row] = plant.qpos
+        self.qvel[row] = plant.qvel[:, self.vel_index]
+        self.sensors[row] = plant.sensordata[:, self.sensor_index]
+        self.ctrl[row] = plant.ctrl[:, self.ctrl_index]
+        self.mode[row] = plant.mode
+        self.f_est[row] = plant.f_est
+        self.rows = row + 1
