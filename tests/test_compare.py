@@ -155,8 +155,14 @@ def test_a_failed_run_is_reported_and_the_others_go_on(tmp_path):
             return np.full_like(s.zs_dot, np.nan)
 
     out = tmp_path / "o"
+    # a class defined in a test does not pickle into a worker process: run in this one
     settings = CompareSettings(
-        roads=["flat"], speeds=[36.0], controllers=["passive", NotANumber, "sh"], out=out, rrd=False
+        roads=["flat"],
+        speeds=[36.0],
+        controllers=["passive", NotANumber, "sh"],
+        out=out,
+        rrd=False,
+        jobs=1,
     )
     result = run_compare(settings)
     status = {r["controller"]: r for r in result.rows}

@@ -10,10 +10,13 @@ fails keeps its row with the reason; the others go on.
 
 from __future__ import annotations
 
+import concurrent.futures
 import csv
 import io
 import json
 import math
+import multiprocessing
+import os
 import platform
 import sys
 import time
@@ -71,6 +74,7 @@ class CompareSettings:
     out: Path = Path("results")
     rrd: bool = True
     config: SimConfig = field(default_factory=SimConfig)
+    jobs: int | None = None  # worker processes; None: one per CPU
 
 
 @dataclass
@@ -163,7 +167,9 @@ def _json_value(v):
     return v
 
 
-def _write_tables(settings: CompareSettings, rows: list[dict], extra: dict) -> None:
+def _write_tables(
+    settings: CompareSettings, rows: list[dict], extra: dict, changed: set | None = None
+) -> None:
     from unsprung.report import render_summary, write_figures
 
     out = settings.out
@@ -183,7 +189,68 @@ def _write_tables(settings: CompareSettings, rows: list[dict], extra: dict) -> N
     }
     write_text(out / "results.json", json.dumps(doc, indent=2, allow_nan=False) + "\n")
     write_text(out / "summary.md", render_summary(rows, settings, extra))
-    write_figures(rows, out)
+    write_figures(rows, out, changed)
+
+
+@dataclass(frozen=True)
+class Task:
+    """A batch of the comparison: some roads at one speed, with every controller."""
+
+    speed_kmh: float
+    roads: tuple  # road specs (names, paths) or Road objects
+    cost: float  # relative cost, for scheduling the longest first
+
+
+def plan_tasks(roads: Sequence, road_specs: Sequence, speeds: Sequence[float], jobs: int):
+    """Split the comparison into batches: per speed, the roads shared out over ``jobs``.
+
+    Every car of a batch shares its Python cost per step, so batches are as large as the
+    worker processes allow; slow (low-speed) batches run first.
+    """
+    tasks = []
+    for speed in speeds:
+        chunks = min(jobs, len(road_specs))
+        for c in range(chunks):
+            members = tuple(range(c, len(road_specs), chunks))
+            cost = sum(r.length_m for r in (roads[i] for i in members)) / speed
+            tasks.append(Task(speed, tuple(road_specs[i] for i in members), cost))
+    return sorted(tasks, key=lambda t: -t.cost)
+
+
+def run_task(task: Task, controllers, vehicle, config, runs_dir, progress=None):
+    """Run one batch (in this process or a worker): its KPI rows, steps and crossovers."""
+    from unsprung.road import Road, load_road
+
+    # one Road object per road, shared by its cars and their recordings (mesh built once)
+    roads = [r if isinstance(r, Road) else load_road(r) for r in task.roads]
+    cases = [Case(road, task.speed_kmh, c) for road in roads for c in controllers]
+    runs = simulate_cases(cases, vehicle, config, progress)
+    rows, crossovers, steps = [], {}, 0
+    for run, case in zip(runs, cases, strict=True):
+        steps += run.trace.t.size
+        rows.append(run_row(run))
+        if run.crossovers_hz is not None:
+            crossovers[run.controller] = _json_crossovers(run.crossovers_hz)
+        if runs_dir is not None:
+            _record(run, case.road, runs_dir)
+    return rows, steps, crossovers
+
+
+def _ordered(rows: list[dict], roads: list, settings: CompareSettings) -> list[dict]:
+    """Rows in the order road, speed, controller of the settings (whatever ran first)."""
+    road_rank = {r.name: i for i, r in enumerate(roads)}
+    speed_rank = {float(s): i for i, s in enumerate(settings.speeds)}
+    names = [c if isinstance(c, str) else getattr(c, "name", "") for c in settings.controllers]
+    ctrl_rank = {n: i for i, n in enumerate(names)}
+
+    def key(r):
+        return (
+            road_rank.get(r["road"], 0),
+            speed_rank.get(float(r["speed_kmh"]), 0),
+            ctrl_rank.get(r["controller"], len(names)),
+        )
+
+    return sorted(rows, key=key)
 
 
 def run_compare(
@@ -191,42 +258,56 @@ def run_compare(
 ) -> CompareResult:
     """Run the comparison and write its outputs (see the module docstring).
 
-    ``progress(label, fraction)`` is called during each batch and once at its end.
+    Batches run in ``settings.jobs`` worker processes (each writes its runs' recordings);
+    the tables and figures are rewritten whenever a batch completes. ``progress(label,
+    fraction)`` is called as the work goes on.
     """
     roads = validate(settings)
     out = ensure_dir(settings.out)
     runs_dir = ensure_dir(out / "runs") if settings.rrd else None
+    jobs = max(1, settings.jobs or os.cpu_count() or 1)
+    tasks = plan_tasks(roads, list(settings.roads), settings.speeds, jobs)
+    total = sum(t.cost for t in tasks)
     rows: list[dict] = []
+    extra: dict = {"crossovers_hz": {}, "sim_steps": 0, "jobs": jobs}
     t0 = time.perf_counter()
-    steps = 0
-    extra: dict = {"crossovers_hz": {}}
-    # one batch per speed: every road and controller together (the model is the same for
-    # every road), so the Python cost of a step is shared by all the cars of that speed
-    for b, speed in enumerate(settings.speeds):
-        label = f"[{b + 1}/{len(settings.speeds)}] {speed:g} km/h, {len(roads)} roads"
+    done = 0.0
 
-        def report(frac, label=label, b=b):
-            if progress:
-                progress(label, (b + frac) / len(settings.speeds))
-
-        cases = [Case(road, speed, c) for road in roads for c in settings.controllers]
-        runs = simulate_cases(cases, settings.vehicle, settings.config, report)
-        for run, case in zip(runs, cases, strict=True):
-            steps += run.trace.t.size
-            rows.append(run_row(run))
-            if run.crossovers_hz is not None:
-                extra["crossovers_hz"][run.controller] = _json_crossovers(run.crossovers_hz)
-            if runs_dir is not None:
-                _record(run, case.road, runs_dir)
+    def merge(task, result):
+        nonlocal done
+        task_rows, steps, crossovers = result
+        rows[:] = _ordered(rows + task_rows, roads, settings)
+        extra["crossovers_hz"].update(crossovers)
+        extra["sim_steps"] += steps
         extra["wall_time_s"] = time.perf_counter() - t0
-        extra["sim_steps"] = steps
-        _write_tables(settings, rows, extra)
+        changed = {(r["road"], r["speed_kmh"]) for r in task_rows}
+        _write_tables(settings, rows, extra, changed)
+        done += task.cost
         if progress:
-            progress(label + " done", (b + 1) / len(settings.speeds))
+            progress(f"{task.speed_kmh:g} km/h on {len(task.roads)} road(s) done", done / total)
+
+    args = (settings.controllers, settings.vehicle, settings.config, runs_dir)
+    if jobs == 1:
+        for task in tasks:
+
+            def report(frac, task=task):
+                if progress:
+                    progress(
+                        f"{task.speed_kmh:g} km/h on {len(task.roads)} road(s)",
+                        (done + frac * task.cost) / total,
+                    )
+
+            merge(task, run_task(task, *args, progress=report))
+    else:
+        ctx = multiprocessing.get_context("spawn")
+        with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
+            futures = {pool.submit(run_task, task, *args): task for task in tasks}
+            for future in concurrent.futures.as_completed(futures):
+                merge(futures[future], future.result())
     files = {p.name: p.stat().st_size for p in sorted(out.glob("*")) if p.is_file()}
     if runs_dir is not None:
         files.update({f"runs/{p.name}": p.stat().st_size for p in sorted(runs_dir.glob("*.rrd"))})
-    return CompareResult(rows, out, time.perf_counter() - t0, steps, files)
+    return CompareResult(rows, out, time.perf_counter() - t0, extra["sim_steps"], files)
 
 
 def _json_crossovers(table) -> list[list[float | None]]:

@@ -39,8 +39,12 @@ class SurfaceGrid:
         self.nx, self.ny = x.size, y.size
         z00, z10 = h[:-1, :-1], h[:-1, 1:]
         z01, z11 = h[1:, :-1], h[1:, 1:]
-        coef = np.stack([z00, z10 - z00, z01 - z00, z11 - z10 - z01 + z00], axis=-1)
-        self.coef = coef.reshape(-1, 4)  # per cell: c0, c1 (x), c2 (y), c3 (xy)
+        coef = np.empty((*z00.shape, 4))  # per cell: c0, c1 (x), c2 (y), c3 (xy)
+        coef[..., 0] = z00
+        np.subtract(z10, z00, out=coef[..., 1])
+        np.subtract(z01, z00, out=coef[..., 2])
+        np.subtract(z11 - z10, coef[..., 2], out=coef[..., 3])
+        self.coef = coef.reshape(-1, 4)
         # largest in-grid coordinates, just inside the last cell so truncation stays in it
         self._u_max = self.nx - 1 - 1e-9
         self._v_max = self.ny - 1 - 1e-9

@@ -20,6 +20,7 @@ the acceleration of the coming step depends on the force being computed.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -104,7 +105,8 @@ class QuarterCarRig:
         self.dt_control = model.opt.timestep
         self.params = rig_parameters(model, c_a)
         self.static_tyre_load = (self.params.m_s + self.params.m_u) * -model.opt.gravity[2]
-        self.batch = mujoco.batch.Batch(model, n_sim, nthread=1)
+        threads = min(n_sim, os.cpu_count() or 1)
+        self.batch = mujoco.batch.Batch(model, n_sim, nthread=threads)
         self.batch.reset()
         self.qpos = self.batch.bind("qpos")
         self.qvel = self.batch.bind("qvel")

@@ -163,7 +163,8 @@ def passive_sweep(f_hz: np.ndarray, n: int = 40) -> np.ndarray:
 
 def _figure_bytes(fig) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    fig.tight_layout()  # cheaper than bbox_inches="tight", which renders the figure twice
+    fig.savefig(buf, format="png", dpi=100)
     import matplotlib.pyplot as plt
 
     plt.close(fig)

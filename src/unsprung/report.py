@@ -251,9 +251,14 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
     return buf.getvalue()
 
 
-def write_figures(rows: list[dict], out: Path) -> None:
-    """Write ``fig_<road>_<speed>.png`` for every road and speed with a passive run."""
+def write_figures(rows: list[dict], out: Path, only: set | None = None) -> None:
+    """Write ``fig_<road>_<speed>.png`` for every road and speed with a passive run.
+
+    ``only`` limits it to those ``(road, speed)`` pairs (the ones whose runs just came in).
+    """
     for (road, speed), group in _groups(rows).items():
+        if only is not None and (road, speed) not in only:
+            continue
         png = figure_png(road, speed, group)
         if png is not None:
             write_bytes(out / f"fig_{road}_{speed:g}.png", png)

@@ -25,6 +25,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--vehicle", default="iwm", choices=sorted(VEHICLES))
     p.add_argument("--out", default="results", metavar="DIR", help="output directory")
     p.add_argument("--no-rrd", action="store_true", help="do not write rerun recordings")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="worker processes (default: one per CPU; 1 runs in this process)",
+    )
     p.set_defaults(func=run)
 
 

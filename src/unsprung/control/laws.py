@@ -163,25 +163,29 @@ def sa_mixed_sh_add(zs_dot, zs_ddot, stroke_dot, c_a, alpha) -> np.ndarray:
 def band_selects_skyhook(f_hz, crossovers) -> np.ndarray:
     """SH where an even number of crossovers lie below ``f_hz`` (eq. 4.5 for three)."""
     crossovers = np.asarray(crossovers, dtype=float)
-    count = np.zeros(np.shape(f_hz), dtype=int)
+    odd = np.zeros(np.shape(f_hz), dtype=bool)
     for i in range(crossovers.shape[-1]):
         fc = crossovers[..., i]
-        count += (f_hz >= fc) if i % 2 else (f_hz > fc)
-    return count % 2 == 0
+        odd ^= (f_hz >= fc) if i % 2 else (f_hz > fc)
+    return ~odd
 
 
 def frs_selects_skyhook(zs_dot, zs_ddot, crossovers) -> np.ndarray:
     """The FRS form of the band logic (eq. 4.16 corrected, DESIGN §7.2).
 
     SH where the vibration is "faster than" an even number of crossovers — for three: not
-    faster than f1, or faster than f2 and not faster than f3. Frequencies in Hz, turned into
-    rad/s for the selector.
+    faster than f1, or faster than f2 and not faster than f3. "Faster than ω" (eq. 4.8,
+    :func:`faster_than`) is ``(z̈_s / ż_s)² > ω²``, so the instantaneous ratio is formed
+    once and compared with every crossover (Hz, turned into rad/s); at ``ż_s = 0`` the
+    ratio is infinite (faster than every crossover) unless ``z̈_s = 0`` too (none).
     """
     crossovers = np.asarray(crossovers, dtype=float)
-    count = np.zeros(np.shape(zs_dot), dtype=int)
+    acc2 = zs_ddot * zs_ddot
+    vel2 = zs_dot * zs_dot
+    moving = vel2 > 0
+    ratio2 = np.divide(acc2, vel2, out=np.where(acc2 > 0, np.inf, 0.0), where=moving)
+    omega2 = (2 * np.pi * crossovers) ** 2
+    odd = np.zeros(np.shape(zs_dot), dtype=bool)
     for i in range(crossovers.shape[-1]):
-        omega = 2 * np.pi * crossovers[..., i]
-        count += faster_than(
-            zs_dot, zs_ddot, np.where(np.isfinite(omega), omega, 0.0)
-        ) & np.isfinite(omega)
-    return count % 2 == 0
+        odd ^= ratio2 > omega2[..., i]
+    return ~odd

@@ -334,10 +334,17 @@ class Road:
                     z, lead, lead, lead + (n - 1) * self.dx)  # fmt: skip
 
     def to_trimesh(self, max_faces: int = 400_000):
-        """A :class:`trimesh.Trimesh` of the surface, regularly decimated to ≤ ``max_faces``."""
+        """A :class:`trimesh.Trimesh` of the surface, regularly decimated to ≤ ``max_faces``.
+
+        The mesh is built once per ``max_faces`` and shared (so are the normals trimesh
+        caches on it): do not modify it.
+        """
         from unsprung.road.mesh import road_mesh
 
-        return road_mesh(self, max_faces)
+        meshes = self.__dict__.setdefault("_meshes", {})
+        if max_faces not in meshes:
+            meshes[max_faces] = road_mesh(self, max_faces)
+        return meshes[max_faces]
 
     def export(self, path, format: str | None = None, max_faces: int = 400_000) -> Path:
         """Write the road to ``path`` atomically; the format defaults to the file suffix.
