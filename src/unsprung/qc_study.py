@@ -20,8 +20,11 @@ car computed the same way (rig by rig, analytic by analytic).
 
 from __future__ import annotations
 
+import concurrent.futures
 import csv
 import io
+import multiprocessing
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -233,6 +236,22 @@ def plot_stft_estimate(t, f_est, crossovers) -> bytes:
     return _figure_bytes(fig)
 
 
+def _draw(path, plot, args) -> None:
+    write_bytes(path, plot(*args))
+
+
+def render_figures(figures: list[tuple], jobs: int) -> None:
+    """Draw and write ``(path, plot function, arguments)`` figures, in ``jobs`` processes."""
+    if jobs == 1:
+        for fig in figures:
+            _draw(*fig)
+        return
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
+        for f in [pool.submit(_draw, *fig) for fig in figures]:
+            f.result()
+
+
 # --- tables ------------------------------------------------------------------------------
 
 
@@ -261,23 +280,53 @@ def ordering_agreement(ours: dict, theirs: dict) -> tuple[int, int]:
     return agree, total
 
 
-def time_domain_tables(progress=print):
-    """Run the bump and random road for the Table 5.1/5.2 rows; returns tables and traces."""
-    tables, traces = {}, {}
-    static = (IWM.m_s + IWM.m_u) * 9.81
-    for key, make in (("bump", qc_inputs.bump), ("random", qc_inputs.random_road)):
-        road = make()
-        progress(f"qc study: {key} road, {len(TIME_ROWS)} controllers, {road.duration_s:.0f} s")
-        trace, _ = simulate_quarter_car([v.spec for v in TIME_ROWS], road)
-        rows = qc_kpis(trace, road, static)
-        tables[key] = {
-            v.label: tuple(
-                None if (k == "e_c" and v.name == "passive") else r[k] for k in TIME_KEYS
-            )
-            for v, r in zip(TIME_ROWS, rows, strict=True)
-        }
-        traces[key] = (road, trace)
-    return tables, traces
+def time_domain_table(key: str) -> tuple[dict, np.ndarray, np.ndarray]:
+    """One of Tables 5.1 (``bump``) / 5.2 (``random``): rows, time, the STFT's estimate."""
+    make = {"bump": qc_inputs.bump, "random": qc_inputs.random_road}[key]
+    road = make()
+    trace, _ = simulate_quarter_car([v.spec for v in TIME_ROWS], road)
+    rows = qc_kpis(trace, road, (IWM.m_s + IWM.m_u) * 9.81)
+    table = {
+        v.label: tuple(None if (k == "e_c" and v.name == "passive") else r[k] for k in TIME_KEYS)
+        for v, r in zip(TIME_ROWS, rows, strict=True)
+    }
+    i_stft = [v.name for v in TIME_ROWS].index("stft")
+    return table, trace.t, trace.f_est[:, i_stft]
+
+
+def chirp_responses(specs: list) -> list[dict]:
+    """Band-averaged rig responses of controller variants to the 100 s chirp."""
+    return rig_responses(specs, IWM, f_hz=default_grid())[1]
+
+
+def _simulations(variants: list[Variant], jobs: int, progress) -> tuple[dict, dict, tuple]:
+    """Every simulation of the study, in ``jobs`` worker processes when more than one.
+
+    Returns the rig responses by variant, the time-domain tables by key, and the STFT's
+    estimate over the bump ``(t, f_est)``.
+    """
+    specs = [v.spec for v in variants]
+    chunks = [specs[i::jobs] for i in range(jobs)] if jobs > 1 else [specs]
+    progress(
+        f"qc study: chirp 0.1–30 Hz over 100 s, {len(variants)} controllers on the MuJoCo"
+        f" rig; bump and random road, {len(TIME_ROWS)} controllers; {jobs} process(es)"
+    )
+    if jobs == 1:
+        chirp = [chirp_responses(specs)]
+        timed = {k: time_domain_table(k) for k in ("random", "bump")}
+    else:
+        ctx = multiprocessing.get_context("spawn")
+        with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
+            chirp_f = [pool.submit(chirp_responses, c) for c in chunks]
+            timed_f = {k: pool.submit(time_domain_table, k) for k in ("random", "bump")}
+            chirp = [f.result() for f in chirp_f]
+            timed = {k: f.result() for k, f in timed_f.items()}
+    rig = {}
+    for chunk_specs, responses in zip(chunks, chirp, strict=True):
+        for spec, resp in zip(chunk_specs, responses, strict=True):
+            rig[next(v for v in variants if v.spec == spec)] = resp
+    tables = {k: timed[k][0] for k in ("bump", "random")}
+    return rig, tables, timed["bump"][1:]
 
 
 # --- the study ---------------------------------------------------------------------------
@@ -289,15 +338,18 @@ def _frf_rows(f_hz, labelled):
             yield (label, float(f), *(float(resp[k][i]) for k in RESPONSES))
 
 
-def run_study(out: str | Path, progress=print) -> dict:
-    """Rebuild the quarter-car study into ``out``; returns the figures of the summary."""
+def run_study(out: str | Path, progress=print, jobs: int | None = None) -> dict:
+    """Rebuild the quarter-car study into ``out``; returns the figures of the summary.
+
+    The simulations run in ``jobs`` worker processes (default: one per CPU).
+    """
     t_start = time.perf_counter()
     out = ensure_dir(out)
     f_hz = default_grid()
     variants = _all_variants()
-    progress(f"qc study: chirp 0.1–30 Hz over 100 s, {len(variants)} controllers on the MuJoCo rig")
-    _, responses, _ = rig_responses([v.spec for v in variants], IWM, f_hz=f_hz)
-    rig = dict(zip(variants, responses, strict=True))
+    jobs = max(1, jobs or os.cpu_count() or 1)
+    rig, tables, (t_bump, f_est_bump) = _simulations(variants, jobs, progress)
+    figures: list[tuple] = []  # (path, plot function, arguments), drawn together at the end
     analytic = {}
     for v in variants:
         try:
@@ -307,35 +359,41 @@ def run_study(out: str | Path, progress=print) -> dict:
     crossovers = crossovers_hz(IWM)
     conv = analytic_response("passive", f_hz, CONVENTIONAL)
     iwm = analytic[PASSIVE]
-    write_bytes(
-        out / "fig_2_2_iwm_vs_conventional.png",
-        plot_four_panel(
-            "Effect of IWM design (thesis Fig. 2.2)",
-            f_hz,
-            [("conventional (Table 2.1)", conv), ("IWM (Table 3.1)", iwm)],
-        ),
+    figures.append(
+        (
+            out / "fig_2_2_iwm_vs_conventional.png",
+            plot_four_panel,
+            (
+                "Effect of IWM design (thesis Fig. 2.2)",
+                f_hz,
+                [("conventional (Table 2.1)", conv), ("IWM (Table 3.1)", iwm)],
+            ),
+        )
     )
     frf_rows = list(_frf_rows(f_hz, [("conventional passive, analytic", conv)]))
     for stem, (title, group) in GROUPS.items():
         curves = [(v.label, rig[v]) for v in group]
-        write_bytes(
-            out / f"{stem}.png",
-            plot_four_panel(title, f_hz, curves, [(v.label, analytic[v]) for v in group]),
+        analytic_curves = [(v.label, analytic[v]) for v in group]
+        figures.append(
+            (out / f"{stem}.png", plot_four_panel, (title, f_hz, curves, analytic_curves))
         )
     for v in variants:
         frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], rig", rig[v])]))
         if analytic[v] is not None:
             frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], analytic", analytic[v])]))
     sh, uns = Variant("SH", "sh"), Variant("UNS", "uns")
-    write_bytes(
-        out / "fig_4_1_sh_vs_uns.png",
-        plot_four_panel(
-            "Active SH vs UNS with the crossovers f1, f2, f3 (thesis Fig. 4.1)",
-            f_hz,
-            [("SH", rig[sh]), ("UNS", rig[uns])],
-            [("SH", analytic[sh]), ("UNS", analytic[uns])],
-            crossovers,
-        ),
+    figures.append(
+        (
+            out / "fig_4_1_sh_vs_uns.png",
+            plot_four_panel,
+            (
+                "Active SH vs UNS with the crossovers f1, f2, f3 (thesis Fig. 4.1)",
+                f_hz,
+                [("SH", rig[sh]), ("UNS", rig[uns])],
+                [("SH", analytic[sh]), ("UNS", analytic[uns])],
+                crossovers,
+            ),
+        )
     )
     write_text(out / "frf.csv", _csv_text(["curve", "f_hz", *RESPONSES], frf_rows))
 
@@ -346,35 +404,32 @@ def run_study(out: str | Path, progress=print) -> dict:
     for c_s in (800.0, 2000.0):
         resp = analytic_response("passive", f_hz, IWM.with_(c_s=c_s))
         base.append((f"passive c_s={c_s:g} (analytic)", *performance(f_hz, resp, iwm)))
-    write_bytes(
-        out / "plane_2_3_iwm_vs_conventional.png",
-        plot_plane(
-            "IWM vs conventional (thesis Fig. 2.3)", sweep, [("nominal IWM", 1.0, 1.0)] + base
-        ),
+    figures.append(
+        (
+            out / "plane_2_3_iwm_vs_conventional.png",
+            plot_plane,
+            ("IWM vs conventional (thesis Fig. 2.3)", sweep, [("nominal IWM", 1.0, 1.0)] + base),
+        )
     )
     for stem, group_key in PLANES.items():
         title, group = GROUPS[group_key]
         pts = [(v.label, *j_points[v]) for v in group] + base[1:]
-        write_bytes(
-            out / f"{stem}.png", plot_plane(title.replace("Fig.", "plane of Fig."), sweep, pts)
-        )
+        plane_title = title.replace("Fig.", "plane of Fig.")
+        figures.append((out / f"{stem}.png", plot_plane, (plane_title, sweep, pts)))
     plane_rows = [("passive sweep (analytic)", c, jc, jr) for c, jc, jr in sweep]
     plane_rows += [(label, None, jc, jr) for label, jc, jr in base]
     plane_rows += [(f"{v.label} [{v.name}] (rig)", None, *j_points[v]) for v in variants]
     write_text(out / "planes.csv", _csv_text(["point", "c_s", "J_c", "J_rh"], plane_rows))
 
-    tables, traces = time_domain_tables(progress)
     header = ["model", "a_peak", "VDV_v", "VDV_ms", "sigma_Fz_N", "e_c"]
     for key, stem in (("bump", "table_5_1_bump"), ("random", "table_5_2_random")):
         write_text(
             out / f"{stem}.csv", _csv_text(header, [(k, *v) for k, v in tables[key].items()])
         )
-    road, trace = traces["bump"]
-    i_stft = [v.name for v in TIME_ROWS].index("stft")
-    write_bytes(
-        out / "fig_5_10_stft_bump.png",
-        plot_stft_estimate(trace.t, trace.f_est[:, i_stft], crossovers),
+    figures.append(
+        (out / "fig_5_10_stft_bump.png", plot_stft_estimate, (t_bump, f_est_bump, crossovers))
     )
+    render_figures(figures, jobs)
     elapsed = time.perf_counter() - t_start
     summary = {
         "crossovers_hz": crossovers,
@@ -383,7 +438,7 @@ def run_study(out: str | Path, progress=print) -> dict:
         "j_conventional": j_conv,
         "tables": tables,
         "agreement": {k: ordering_agreement(tables[k], THESIS_TABLES[k]) for k in tables},
-        "stft_bump_max_hz": float(np.nanmax(trace.f_est[:, i_stft])),
+        "stft_bump_max_hz": float(np.nanmax(f_est_bump)),
         "wall_time_s": elapsed,
     }
     write_text(out / "summary.md", render_summary(summary))
