@@ -117,7 +117,7 @@ def test_wheel_in_the_air_too_long_is_a_simulation_error():
 
 
 def test_nan_force_is_a_simulation_error():
-    with pytest.raises(SimulationError, match="not finite|MuJoCo warning") as info:
+    with pytest.raises(SimulationError, match="non-finite force at corner fl") as info:
         simulate("flat", 36.0, _NotANumber)
     assert info.value.time_s is not None
 
@@ -133,5 +133,5 @@ def test_leaving_the_road_is_a_simulation_error():
 def test_failed_run_in_a_batch_does_not_stop_the_others():
     runs = simulate_batch("flat", 36.0, ["passive", _NotANumber, "sh"])
     assert runs[0].ok and runs[2].ok and not runs[1].ok
-    assert "finite" in str(runs[1].error) or "warning" in str(runs[1].error)
+    assert "non-finite force" in str(runs[1].error)
     assert runs[0].kpis and runs[2].kpis and not runs[1].kpis

@@ -1,7 +1,8 @@
 """The ``unsprung`` command line: one sub-command per module in :mod:`unsprung.commands`.
 
 Bad input prints one line ``unsprung: error: …`` and exits with status 2; a simulation that
-fails prints a short report and exits with status 1; an interrupt exits with status 130.
+fails prints a short report and exits with status 1, as does a failure of the machine (a
+full disk: one line naming the file); an interrupt exits with status 130.
 """
 
 from __future__ import annotations
@@ -51,8 +52,13 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("unsprung: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:
+    except BrokenPipeError:  # the reader went away (| head): nothing to report
         return 0
+    except OSError as exc:  # the machine, not the input: a full disk, a vanished directory
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"unsprung: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 1
+
 
 
 if __name__ == "__main__":

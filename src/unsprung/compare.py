@@ -18,6 +18,7 @@ import math
 import multiprocessing
 import os
 import platform
+import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -29,7 +30,7 @@ from unsprung.control.registry import get_law
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_text
 from unsprung.simulate import Case, SimConfig, check_speed, simulate_cases
-from unsprung.vehicle import CORNERS, VEHICLES
+from unsprung.vehicle import CORNERS, car_spec
 
 DEFAULT_ROADS = (
     "gerotek_parallel_corrugations",
@@ -47,6 +48,7 @@ RUN_KEYS = (
     "speed_max_error_kmh",
     "speed_max_error_1s_kmh",
     "lateral_max_m",
+    "saturation",
     "sim_time_s",
     "wall_time_s",
 )
@@ -106,10 +108,7 @@ def validate(settings: CompareSettings) -> list:
             get_law(c)
     if len(set(names)) != len(names):
         raise InputError(f"a controller is listed twice: {', '.join(names)}")
-    if settings.vehicle not in VEHICLES:
-        raise InputError(
-            f"unknown vehicle {settings.vehicle!r}; choose one of: {', '.join(VEHICLES)}"
-        )
+    car_spec(settings.vehicle)  # a named variant, or a model file that has every part
     return [load_road(name) for name in settings.roads]
 
 
@@ -300,14 +299,37 @@ def run_compare(
             merge(task, run_task(task, *args, progress=report))
     else:
         ctx = multiprocessing.get_context("spawn")
-        with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
+        pool = concurrent.futures.ProcessPoolExecutor(
+            jobs, mp_context=ctx, initializer=_worker_init
+        )
+        try:
             futures = {pool.submit(run_task, task, *args): task for task in tasks}
             for future in concurrent.futures.as_completed(futures):
                 merge(futures[future], future.result())
+        except BaseException:
+            # an interrupt (or a failure) stops the workers at once; what completed is
+            # already written whole, what did not leaves no file under a final name
+            _stop(pool)
+            raise
+        pool.shutdown()
     files = {p.name: p.stat().st_size for p in sorted(out.glob("*")) if p.is_file()}
     if runs_dir is not None:
         files.update({f"runs/{p.name}": p.stat().st_size for p in sorted(runs_dir.glob("*.rrd"))})
     return CompareResult(rows, out, time.perf_counter() - t0, extra["sim_steps"], files)
+
+
+def _worker_init() -> None:
+    """Workers leave Ctrl-C to the main process, which stops them (no traceback each)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _stop(pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    processes = list(getattr(pool, "_processes", {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        p.terminate()
+    for p in processes:
+        p.join(timeout=5)
 
 
 def _json_crossovers(table) -> list[list[float | None]]:

@@ -87,13 +87,27 @@ def run_closed_loop(
     if np.any(covered != 1):
         raise ValueError("every simulation must be driven by exactly one controller")
     f_c = np.zeros((plant.n_sim, plant.n_corner))
-    blocks = [(g.controller, g.rows, g.state) for g in groups]
+    blocks = [[g.controller, g.rows, g.state] for g in groups]
     report = max(1, n_control // n_reports) if progress else n_control + 1
     for k in range(n_control):
         plant.sense()
-        for controller, rows, state in blocks:
-            f_c[rows] = controller(state)
+        for block in blocks:
+            controller, rows, state = block
+            try:
+                f_c[rows] = controller(state)
+            except Exception as exc:  # noqa: BLE001 - any failure of a law is reported
+                # a plant that can fail some simulations goes on with the others, their
+                # controller replaced by no force; one that cannot re-raises
+                if not hasattr(plant, "controller_failed"):
+                    raise
+                plant.controller_failed(rows, k * plant.dt_control, controller, exc)
+                block[0] = _no_force
+                f_c[rows] = 0.0
         plant.actuate(f_c)
         plant.advance(k)
         if k % report == report - 1:
             progress((k + 1) / n_control)
+
+
+def _no_force(state: CornerState) -> np.ndarray:
+    return np.zeros_like(state.zs_dot)

@@ -87,6 +87,7 @@ class FullCarPlant:
         self.f_est = np.full((n_sim, 4), np.nan)
         self._integral = np.zeros(n_sim)
         self.errors: list[SimulationError | None] = [None] * n_sim
+        self.groups: list = []
         self._liftoff_s = np.zeros((n_sim, 4))
         self._warnings = np.zeros(n_sim, dtype=np.int64)
         width = np.array([r.y[-1] - r.y[0] for r in self.roads])
@@ -214,9 +215,29 @@ class FullCarPlant:
         return self.state
 
     def actuate(self, f_c: np.ndarray) -> None:
+        if not np.isfinite(f_c).all():  # a NaN sensor or a broken law: fail that car only
+            self._non_finite_force(f_c)
         # the actuator saturates: clip here, so the force recorded is the force applied
         np.minimum(np.maximum(f_c, self._f_lo, out=f_c), self._f_hi, out=f_c)
         self.ctrl[:, self._a_damper] = f_c
+
+    def _non_finite_force(self, f_c: np.ndarray) -> None:
+        t = float(self.batch.bind("time")[0])
+        for i, c in zip(*np.nonzero(~np.isfinite(f_c)), strict=True):
+            if self.errors[i] is None:
+                controller = self.groups_of(i)[0].controller.name if self.groups else "?"
+                sensed = (
+                    "a sensed signal is not finite"
+                    if not np.isfinite(self._sense[i, :, c]).all()
+                    else "from finite inputs"
+                )
+                self.errors[i] = SimulationError(
+                    f"controller {controller!r} gave a non-finite force at corner"
+                    f" {CORNERS[c]} ({sensed}); force set to 0",
+                    t,
+                    int(i),
+                )
+        f_c[~np.isfinite(f_c)] = 0.0
 
     def drive(self) -> None:
         """Speed and lateral control (called every ``driver_every`` control steps)."""
@@ -284,6 +305,13 @@ class FullCarPlant:
             elif abs(self.qpos[i, 1]) > half_width[i] - 0.05:
                 reason = f"left the road (lateral offset {self.qpos[i, 1]:+.2f} m)"
             if reason:
+                self.errors[i] = SimulationError(reason, t, i)
+
+    def controller_failed(self, rows: slice, t: float, controller, exc: Exception) -> None:
+        """A controller raised: its simulations fail with the reason; the others go on."""
+        reason = f"controller {controller.name!r} raised {type(exc).__name__}: {exc}"
+        for i in range(*rows.indices(self.n_sim)):
+            if self.errors[i] is None:
                 self.errors[i] = SimulationError(reason, t, i)
 
     def groups_of(self, i: int):

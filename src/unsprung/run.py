@@ -158,6 +158,8 @@ def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
     fs = 1.0 / tr.dt
     out = kpi.ride_comfort(tr.a_z[sl], fs, weighting)
     sig = kpi.sigma_fz(tr.f_z[sl], run.info.f_z0)
+    # share of the time at the actuator's limit (a saturated law is not the law asked for)
+    saturated = np.abs(tr.f_c[sl]) >= 0.999 * run.info.f_c_max
     eff = kpi.control_effort(tr.f_c[sl])
     target = run.speed_kmh / 3.6
     speed = tr.speed[sl]
@@ -172,6 +174,7 @@ def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
         speed_max_error_kmh=float(np.max(np.abs(speed - target)) * 3.6),
         speed_max_error_1s_kmh=float(np.max(np.abs(held - target)) * 3.6),
         lateral_max_m=float(np.max(np.abs(tr.lateral[sl]))),
+        saturation=float(saturated.mean()),
         wall_time_s=run.wall_time_s,
     )
     for c, s, e, lo in zip(

@@ -36,7 +36,7 @@ from unsprung.errors import InputError
 from unsprung.loop import ControllerGroup, run_closed_loop
 from unsprung.plant import FullCarPlant, Recorder
 from unsprung.run import Run, build_trace, run_kpis
-from unsprung.vehicle import CarInfo, build_car
+from unsprung.vehicle import CarInfo, build_car, vehicle_label
 
 MAX_SPEED_KMH = 200.0
 #: A controller: a registry name, ``(name, parameter overrides)``, or a callable that builds
@@ -67,9 +67,45 @@ class SimConfig:
     liftoff_fraction: float = 0.02
     check_every: int = 100
 
+    def __post_init__(self):
+        for name, low, high in _CONFIG_BOUNDS:
+            value = getattr(self, name)
+            integer = isinstance(low, int)
+            ok_type = isinstance(value, int) if integer else isinstance(value, int | float)
+            if isinstance(value, bool) or not ok_type or not (low <= value <= high):
+                kind = "an integer" if integer else "a number"
+                raise InputError(
+                    f"SimConfig: {name} must be {kind} in [{low:g}, {high:g}], got {value!r}"
+                )
+        if self.nthread is not None and (not isinstance(self.nthread, int) or self.nthread < 1):
+            raise InputError(
+                f"SimConfig: nthread must be None or a positive integer, got {self.nthread!r}"
+            )
+
     @property
     def control_dt(self) -> float:
         return self.timestep * self.control_every
+
+
+#: (field, lowest, highest) of the numeric SimConfig settings; an int bound means an int field.
+_CONFIG_BOUNDS = (
+    ("timestep", 1e-5, 0.01),
+    ("control_every", 1, 1000),
+    ("driver_every", 1, 100_000),
+    ("record_every", 1, 1000),
+    ("friction", 0.05, 5.0),
+    ("torque_cap_fraction", 0.0, 1.0),
+    ("speed_bandwidth_rad_s", 0.0, 100.0),
+    ("lateral_freq_hz", 0.01, 5.0),
+    ("lateral_damping", 0.0, 10.0),
+    ("max_steer_rad", 0.0, 0.35),
+    ("patch_lookahead", 1, 1000),
+    ("initial_yaw_rad", -0.5, 0.5),
+    ("settle_s", 0.0, 60.0),
+    ("max_liftoff_s", 0.0, 3600.0),
+    ("liftoff_fraction", 0.0, 1.0),
+    ("check_every", 1, 100_000),
+)
 
 
 def check_speed(speed_kmh: float) -> float:
@@ -167,7 +203,13 @@ def simulate_cases(
         ctrl = plant.groups_of(sim)[0].controller
         trace = build_trace(plant, sim)
         run = Run(
-            road_of[i].name, case.speed_kmh, ctrl.name, vehicle, trace, info, plant.errors[sim]
+            road_of[i].name,
+            case.speed_kmh,
+            ctrl.name,
+            vehicle_label(vehicle),
+            trace,
+            info,
+            plant.errors[sim],
         )
         run.wall_time_s = wall / len(cases)
         run.loop_wall_s = loop_wall

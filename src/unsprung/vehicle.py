@@ -22,6 +22,7 @@ The MJCF file is the one source of truth for the car's parameters. This module
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -60,6 +61,7 @@ class CarInfo:
     probe_radius: float
     cog_height: float  # sprung CoG above the road at design ride height, m
     gravity: float
+    f_c_max: np.ndarray  # suspension actuator limit per corner, N
 
     @property
     def wheelbase(self) -> float:
@@ -92,13 +94,69 @@ class CarInfo:
         ]
 
 
-def _check_vehicle(vehicle: str) -> float:
-    try:
+#: Named elements a car model must have (``{c}`` for each corner), by MjSpec kind.
+REQUIRED = {
+    "body": ("chassis", "{c}_hub", "{c}_tread", "{c}_wheel", "{c}_patch"),
+    "joint": ("{c}_susp", "{c}_tyre", "{c}_spin", "fl_steer", "fr_steer"),
+    "geom": ("{c}_probe", "{c}_wheel_visual", "{c}_patch"),
+    "site": ("{c}_body_site", "{c}_hub_site", "cog"),
+    "actuator": ("{c}_damper_act", "{c}_motor", "fl_steer_act", "fr_steer_act"),
+    "sensor": (
+        "{c}_body_vel",
+        "{c}_hub_vel",
+        "{c}_body_acc",
+        "{c}_hub_acc",
+        "{c}_wheel_pos",
+        "body_acc",
+    ),
+    "pair": ("{c}_contact",),
+}
+
+
+def _check_vehicle(vehicle: str) -> float | None:
+    """The unsprung mass per corner of a named variant; None for a model file of one's own."""
+    if vehicle in VEHICLES:
         return VEHICLES[vehicle]
-    except KeyError:
-        raise InputError(
-            f"unknown vehicle {vehicle!r}; choose one of: {', '.join(VEHICLES)}"
-        ) from None
+    if isinstance(vehicle, str) and vehicle.endswith(".xml"):
+        return None
+    raise InputError(
+        f"unknown vehicle {vehicle!r}; choose one of: {', '.join(VEHICLES)}, or an MJCF file"
+        " (.xml) built like models/iwm_car.xml"
+    )
+
+
+def vehicle_label(vehicle: str) -> str:
+    """The name a vehicle goes by in tables: the variant, or the model file's stem."""
+    return vehicle if vehicle in VEHICLES else Path(vehicle).stem
+
+
+def load_model_spec(path: Path) -> mujoco.MjSpec:
+    """Parse a car MJCF file and check it has every element the simulator drives.
+
+    Raises
+    ------
+    InputError
+        A missing or unreadable file, an MJCF error (with MuJoCo's message and line), or
+        a missing named element.
+    """
+    if not path.is_file():
+        raise InputError(f"{path}: no such model file")
+    try:
+        spec = mujoco.MjSpec.from_file(str(path))
+    except ValueError as exc:
+        first = " ".join(str(exc).split())
+        raise InputError(f"{path}: not a valid MJCF model: {first}") from None
+    for kind, names in REQUIRED.items():
+        find = getattr(spec, kind)
+        for pattern in names:
+            for c in CORNERS if "{c}" in pattern else ("",):
+                name = pattern.format(c=c)
+                if find(name) is None:
+                    raise InputError(
+                        f"{path}: missing {kind} {name!r} (a car model names its parts like"
+                        " models/iwm_car.xml)"
+                    )
+    return spec
 
 
 def _below_mass(spec: mujoco.MjSpec, c: str) -> float:
@@ -106,9 +164,15 @@ def _below_mass(spec: mujoco.MjSpec, c: str) -> float:
 
 
 def car_spec(vehicle: str = "iwm") -> mujoco.MjSpec:
-    """The car's ``MjSpec`` for ``vehicle`` ("iwm" or "conventional"), derived numbers set."""
+    """The car's ``MjSpec``, derived numbers set.
+
+    ``vehicle`` is "iwm", "conventional" (the bundled model with 70 or 56 kg unsprung per
+    corner), or the path of an MJCF file of one's own built like ``models/iwm_car.xml``
+    (its masses are kept; its springrefs and axle positions are derived the same way).
+    """
     unsprung = _check_vehicle(vehicle)
-    spec = mujoco.MjSpec.from_file(str(models_dir() / "iwm_car.xml"))
+    path = models_dir() / "iwm_car.xml" if unsprung is not None else Path(vehicle)
+    spec = load_model_spec(path)
     body = spec.body("chassis")
     total = body.mass + sum(spec.body(f"{c}_hub").mass + _below_mass(spec, c) for c in CORNERS)
     # the total CoG's distance behind the front axle, from the file's masses and positions
@@ -117,9 +181,10 @@ def car_spec(vehicle: str = "iwm") -> mujoco.MjSpec:
     x_cog = sum(m_corner[c] * spec.body(f"{c}_hub").pos[0] for c in CORNERS) / total
     a_total = x_f - x_cog  # body origin is the sprung CoG, so this includes it (at x = 0)
     wheelbase = x_f - x_r
-    for c in CORNERS:
-        spec.body(f"{c}_hub").mass = unsprung - _below_mass(spec, c)
-    body.mass = total - 4 * unsprung
+    if unsprung is not None:
+        for c in CORNERS:
+            spec.body(f"{c}_hub").mass = unsprung - _below_mass(spec, c)
+        body.mass = total - 4 * unsprung
     set_derived(spec, total, a_total, wheelbase)
     return spec
 
@@ -257,6 +322,7 @@ def car_info(model: mujoco.MjModel, vehicle: str = "iwm") -> CarInfo:
         probe_radius=float(probe),
         cog_height=float(radius - hub_z),
         gravity=g,
+        f_c_max=per_corner(lambda c: model.actuator(f"{c}_damper_act").ctrlrange[1]),
     )
 
 

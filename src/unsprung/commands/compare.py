@@ -10,7 +10,6 @@ from unsprung.commands.run import _speed
 
 def register(sub: argparse._SubParsersAction) -> None:
     from unsprung.compare import DEFAULT_CONTROLLERS, DEFAULT_ROADS, DEFAULT_SPEEDS
-    from unsprung.vehicle import VEHICLES
 
     p = sub.add_parser(
         "compare",
@@ -22,7 +21,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--roads", nargs="+", default=list(DEFAULT_ROADS), metavar="ROAD")
     p.add_argument("--speeds", nargs="+", type=_speed, default=list(DEFAULT_SPEEDS), metavar="KMH")
     p.add_argument("--controllers", nargs="+", default=list(DEFAULT_CONTROLLERS), metavar="NAME")
-    p.add_argument("--vehicle", default="iwm", choices=sorted(VEHICLES))
+    p.add_argument(
+        "--vehicle",
+        default="iwm",
+        metavar="VEHICLE",
+        help="iwm, conventional, or an MJCF file built like models/iwm_car.xml",
+    )
     p.add_argument("--out", default="results", metavar="DIR", help="output directory")
     p.add_argument("--no-rrd", action="store_true", help="do not write rerun recordings")
     p.add_argument(
@@ -54,4 +58,4 @@ def run(args: argparse.Namespace) -> int:
     )
     for r in failed:
         print(f"  failed: {r['road']} {r['speed_kmh']:g} km/h {r['controller']}: {r['error']}")
-    return 1 if failed and len(failed) == len(result.rows) else 0
+    return 1 if failed else 0

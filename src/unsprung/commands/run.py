@@ -40,13 +40,16 @@ def _speed(text: str) -> float:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from unsprung.vehicle import VEHICLES
-
     p = sub.add_parser("run", help="drive the full car over a road and print its KPIs")
     p.add_argument("--road", required=True, help="bundled road name, road TOML or .crg file")
     p.add_argument("--speed", required=True, type=_speed, metavar="KMH", help="speed, km/h")
     p.add_argument("--controller", default="passive", metavar="NAME", help="suspension law")
-    p.add_argument("--vehicle", default="iwm", choices=sorted(VEHICLES), help="car variant")
+    p.add_argument(
+        "--vehicle",
+        default="iwm",
+        metavar="VEHICLE",
+        help="iwm, conventional, or an MJCF file built like models/iwm_car.xml",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -55,8 +58,10 @@ def run(args: argparse.Namespace) -> int:
     from unsprung.control.registry import get_law
     from unsprung.road import load_road
     from unsprung.simulate import simulate
+    from unsprung.vehicle import car_spec
 
     get_law(args.controller)  # check every name before any work
+    car_spec(args.vehicle)
     road = load_road(args.road)
     progress = None
     if sys.stderr.isatty() and not args.json:

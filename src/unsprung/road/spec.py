@@ -52,6 +52,9 @@ CORRUGATION_PROFILES = ("sine", "bump")
 BUMP_PROFILES = ("cosine", "half_sine")
 #: Largest crest-line angle of corrugations, deg; beyond it crests run nearly along the road.
 MAX_CORRUGATION_ANGLE_DEG = 60.0
+#: Largest height grid a road file may ask for (cells): 2e7 doubles are 160 MB, and the
+#: envelope and the physics surface each need as much again.
+MAX_GRID_CELLS = 20_000_000
 #: Relative tolerance of "a multiple of the grid spacing".
 _GRID_TOLERANCE = 1e-6
 
@@ -539,6 +542,13 @@ def parse_spec(data: dict, path: Path | str = "<road>", toml_path: Path | None =
             _multiple_of(t, key, value, dx, "dx_m")
         _multiple_of(t, "taper_m", taper, dx, "dx_m")
         _multiple_of(t, "width_m", width, dy, "dy_m")
+        cells = ((length + lead_in + run_out + 2 * taper) / dx + 1) * (width / dy + 1)
+        if cells > MAX_GRID_CELLS:
+            raise t.fail(
+                "length_m",
+                f"the grid of length_m {length:g} × width_m {width:g} at dx_m {dx:g}, dy_m {dy:g}"
+                f" has {cells:.3g} cells, more than the {MAX_GRID_CELLS:.3g} allowed",
+            )
     t.finish()
     return RoadSpec(
         name=name,

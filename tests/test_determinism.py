@@ -1,0 +1,45 @@
+"""The same inputs give bit-identical KPIs across processes, batch compositions and threads."""
+
+import json
+import subprocess
+import sys
+
+from unsprung.simulate import Case, SimConfig, simulate, simulate_batch, simulate_cases
+
+ROAD, SPEED = "gerotek_potholes", 60.0
+CODE = f"""
+import json
+from unsprung.simulate import simulate
+r = simulate({ROAD!r}, {SPEED}, "stft")
+print(json.dumps({{k: v for k, v in r.kpis.items() if k != "wall_time_s"}}))
+"""
+
+
+def _kpis(run):
+    return {k: v for k, v in run.kpis.items() if k != "wall_time_s"}
+
+
+def test_identical_across_processes():
+    here = _kpis(simulate(ROAD, SPEED, "stft"))
+    other = json.loads(
+        subprocess.run(
+            [sys.executable, "-c", CODE], capture_output=True, text=True, check=True
+        ).stdout
+    )
+    assert other == here  # JSON round-trips floats exactly
+
+
+def test_identical_across_thread_counts_and_batch_compositions():
+    one = simulate_batch(ROAD, SPEED, ["passive", "stft", "frs"], config=SimConfig(nthread=1))
+    two = simulate_batch(ROAD, SPEED, ["passive", "stft", "frs"], config=SimConfig(nthread=2))
+    mixed = simulate_cases(
+        [
+            Case("gerotek_fatigue", 10.0, "uns"),
+            Case(ROAD, SPEED, "frs"),
+            Case(ROAD, SPEED, "stft"),
+            Case("flat", 30.0, "stft"),
+        ]
+    )
+    for a, b in zip(one, two, strict=True):
+        assert _kpis(a) == _kpis(b)
+    assert _kpis(mixed[1]) == _kpis(one[2]) and _kpis(mixed[2]) == _kpis(one[1])
