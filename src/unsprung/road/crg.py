@@ -34,6 +34,9 @@ from unsprung.fileio import write_bytes
 
 #: Largest |elevation| accepted from a CRG file, m: a road surface, not a mountain.
 MAX_ABS_ELEVATION_M = 1.0e4
+#: Largest height step between neighbouring grid points a road may have, m (a choice:
+#: twice a tall kerb; a scan at 1–2 cm spacing has steps of millimetres).
+MAX_STEP_M = 0.5
 META_PREFIX = "unsprung-meta "
 _META_CHUNK = 56
 _HEADER_END = b"$" * 72
@@ -239,6 +242,7 @@ def read_crg(
             f"{path}: damaged OpenCRG file: elevations reach {worst:.3g} m"
             f" (more than {MAX_ABS_ELEVATION_M:g} m)"
         )
+    _check_steps(path, u, v, z)
     z = z.T  # (nv, nu)
     v, dv, z = _regular_v(v, dv, z, max_dv_m)
     prefix = f"{source}: field 'surface.crg." if source else f"{path}: field '"
@@ -249,6 +253,26 @@ def read_crg(
     v, dv, z = _refine(v, dv, z, max_dv_m, 0)
     meta = _read_meta(path) if u_window_m is None and v_window_m is None else None
     return CrgSurface(path=path, u=u, v=v, z=np.ascontiguousarray(z), du=du, dv=dv, meta=meta)
+
+
+def _check_steps(path: Path, u: np.ndarray, v: np.ndarray, z: np.ndarray) -> None:
+    """Reject a height step between neighbouring points that no road has (a damaged value).
+
+    ``z`` is (nu, nv). A kerb is ~0.2 m; a single flipped bit in a binary value makes
+    steps of metres to 1e38 m. Steps up to :data:`MAX_STEP_M` pass.
+    """
+    for axis, name in ((0, "u"), (1, "v")):
+        if z.shape[axis] < 2:
+            continue
+        step = np.abs(np.diff(z, axis=axis))
+        worst = np.unravel_index(int(np.argmax(step)), step.shape)
+        if step[worst] > MAX_STEP_M:
+            iu, iv = worst
+            raise InputError(
+                f"{path}: damaged OpenCRG file: the elevation jumps {step[worst]:.3g} m between"
+                f" neighbouring points along {name} at u = {u[iu]:g} m, v = {v[iv]:g} m (more"
+                f" than {MAX_STEP_M:g} m)"
+            )
 
 
 def crg_meta(road) -> dict:
