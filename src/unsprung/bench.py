@@ -16,7 +16,8 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
 - the scipy peer: the linear 7-DOF full car (:mod:`unsprung.full_car_linear`) under UNS
   integrated by ``solve_ivp`` on the same corner road inputs, its cost per simulated second
   and its VDV_v beside MuJoCo's on a small-amplitude road (ISO 8608 class A at 60 km/h);
-- peak resident memory of one run and of the default comparison (child processes).
+- peak resident memory of one run and of the default comparison (child processes; the
+  comparison's main process and, separately, its largest worker).
 """
 
 from __future__ import annotations
@@ -58,19 +59,23 @@ def _steps(model, data, n: int) -> None:
         mujoco.mj_step(model, data)
 
 
-def bare_steps(n: int = 3000, repeats: int = 5) -> dict:
-    """µs per bare step: plane, road patches, heightfield probe, full-radius wheels."""
+def step_costs(rounds: int = 5, n: int = 2000) -> dict:
+    """µs per step of the limits and of the closed loop, measured in alternation.
+
+    Each round times a bare plane step, a bare road step and one closed-loop run per
+    controller, one after the other, so that a slow spell of the machine hits every figure
+    of that round alike; the figures are the medians over the rounds and the ratios the
+    medians of each round's own ratios.
+    """
     from unsprung.plant import FullCarPlant
     from unsprung.road import load_road
-    from unsprung.simulate import SimConfig
+    from unsprung.simulate import SimConfig, simulate
     from unsprung.vehicle import build_car
 
     speed = SPEED_KMH / 3.6
     road = load_road(ROAD)
-    out = {}
     plane, _ = build_car()
     d = _rolling_data(plane, speed)
-    out["plane_us"] = 1e6 * _median_time(lambda: _steps(plane, d, n), repeats) / n
     model, info = build_car(road)
     plant = FullCarPlant(model, info, [road], [speed], SimConfig())
     vel = mujoco.mjtStage.mjSTAGE_VEL
@@ -80,30 +85,30 @@ def bare_steps(n: int = 3000, repeats: int = 5) -> dict:
             plant.update_patches()
             plant.batch.step(stage=vel)
 
-    out["road_us"] = 1e6 * _median_time(road_steps, repeats) / n
+    samples: dict[str, list[float]] = {}
+
+    def add(key, value):
+        samples.setdefault(key, []).append(value)
+
+    for _ in range(rounds):
+        plane_us = 1e6 * _median_time(lambda: _steps(plane, d, n), 1) / n
+        road_us = 1e6 * _median_time(road_steps, 1) / n
+        add("plane_us", plane_us)
+        add("road_us", road_us)
+        for name in ("passive", "uns", "stft"):
+            run = simulate(road, SPEED_KMH, name)
+            us = 1e6 * run.loop_wall_s / run.trace.t.size
+            add(f"{name}_us", us)
+            add(f"ratio_closed_loop_{name}_to_bare_road", us / road_us)
+            add(f"ratio_closed_loop_{name}_to_bare_plane", us / plane_us)
+    out = {k: statistics.median(v) for k, v in samples.items()}
+    for name in ("passive", "uns", "stft"):
+        out[f"{name}_real_time_factor"] = 1e-3 / (out[f"{name}_us"] * 1e-6)
     for contact, steps in (("hfield-probe", n), ("full-radius", n // 10)):
         m, _ = build_car(road, contact=contact)
         dd = _rolling_data(m, speed)
         key = contact.replace("-", "_") + "_us"
         out[key] = 1e6 * _median_time(lambda m=m, dd=dd, k=steps: _steps(m, dd, k), 3) / steps
-    return out
-
-
-def closed_loop(repeats: int = 3) -> dict:
-    """µs per closed-loop step of one run, per controller, and the real-time factor."""
-    from unsprung.road import load_road
-    from unsprung.simulate import simulate
-
-    road = load_road(ROAD)
-    out = {}
-    for name in ("passive", "uns", "stft"):
-        per_step = []
-        for _ in range(repeats):
-            run = simulate(road, SPEED_KMH, name)
-            per_step.append(run.loop_wall_s / run.trace.t.size)
-        us = 1e6 * statistics.median(per_step)
-        out[f"{name}_us"] = us
-        out[f"{name}_real_time_factor"] = 1e-3 / (us * 1e-6)
     return out
 
 
@@ -182,12 +187,13 @@ def _child(code: str) -> list[str]:
 def batch_and_memory(out_dir: str, full: bool) -> dict:
     """The default comparison's throughput (in a child process) and peak memory."""
     code = f"""
-import time
+import resource, time
 from pathlib import Path
 from unsprung.compare import CompareSettings, run_compare
 t = time.perf_counter()
 r = run_compare(CompareSettings(out=Path({out_dir!r}), rrd=True))
 print('RESULT', time.perf_counter() - t, r.sim_steps, sum(r.files.values()), max(r.files.values()))
+print('WORKERS', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
 """
     one = _child(f"from unsprung.simulate import simulate; simulate({ROAD!r}, 10.0, 'stft')")
     out = {"one_run_peak_rss_mb": int(one[-1]) / 1024.0}
@@ -202,21 +208,20 @@ print('RESULT', time.perf_counter() - t, r.sim_steps, sum(r.files.values()), max
         compare_bytes=int(result[3]),
         compare_largest_file_bytes=int(result[4]),
         compare_peak_rss_mb=int(lines[-1]) / 1024.0,
+        compare_worker_peak_rss_mb=int(next(x for x in lines if x.startswith("WORKERS")).split()[1])
+        / 1024.0,
         threads=os.cpu_count(),
     )
     return out
 
 
-def run_bench(full: bool = True, out_dir: str = "results/bench") -> dict:
-    """Every figure and ratio of the module docstring."""
+def run_bench(full: bool = True, out_dir: str = "results/bench", rounds: int = 5) -> dict:
+    """Every figure and ratio of the module docstring (``full=False``: no comparison)."""
     res: dict = {"cpus": os.cpu_count()}
-    res.update(bare_steps())
-    res.update(closed_loop())
+    res.update(step_costs(rounds))
     res.update(stft_update())
     res.update(scipy_peer())
     res.update(batch_and_memory(out_dir, full))
-    res["ratio_closed_loop_uns_to_bare_road"] = res["uns_us"] / res["road_us"]
-    res["ratio_closed_loop_uns_to_bare_plane"] = res["uns_us"] / res["plane_us"]
     res["ratio_peer_to_mujoco_per_sim_s"] = res["peer_s_per_sim_s"] / res["mujoco_s_per_sim_s"]
     if full:
         threads = res["threads"]

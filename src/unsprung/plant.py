@@ -81,7 +81,7 @@ class FullCarPlant:
         self._index(model)
         # sensed signals live in one buffer; CornerState fields are views of its rows
         self._sense = np.zeros((n_sim, 7, 4))
-        self._sense_sensors = self._sense[:, 0:4].reshape(n_sim, 16)  # a view: rows 0–3
+        self._sense_flat = self._sense.reshape(n_sim, 28)  # a view
         self.state = CornerState(*(self._sense[:, j] for j in range(7)))
         self.mode = np.zeros((n_sim, 4), dtype=np.int8)
         self.f_est = np.full((n_sim, 4), np.nan)
@@ -104,7 +104,13 @@ class FullCarPlant:
             for q in ("body_vel", "body_acc", "hub_vel", "hub_acc")
             for c in CORNERS
         ]
-        self._i_sense = np.array([s.adr[0] + 2 for s in sensor])  # z components, 4 × 4
+        joints = [
+            model.sensor(f"{c}_{q}").adr[0]
+            for q in ("susp_pos", "susp_vel", "tyre_pos")
+            for c in CORNERS
+        ]
+        # z components (4 × 4), then stroke, stroke rate and tyre travel: the 7 × 4 state
+        self._i_sense = np.array([s.adr[0] + 2 for s in sensor] + joints)
         self._i_cog_acc = model.sensor("body_acc").adr[0] + 2
         pos = [model.sensor(f"{c}_wheel_pos").adr[0] for c in CORNERS]
         self._i_wheel_xy = np.array([[a, a + 1] for a in pos])
@@ -205,11 +211,8 @@ class FullCarPlant:
 
     def sense(self) -> CornerState:
         buf = self._sense
-        np.take(self.sensordata, self._i_sense, axis=1, out=self._sense_sensors)
+        np.take(self.sensordata, self._i_sense, axis=1, out=self._sense_flat)
         buf[:, 1:4:2] -= self.info.gravity  # proper acceleration → world vertical acceleration
-        np.take(self.qpos, self._q_susp, axis=1, out=buf[:, 4])
-        np.take(self.qvel, self._v_susp, axis=1, out=buf[:, 5])
-        np.take(self.qpos, self._q_tyre, axis=1, out=buf[:, 6])
         # hub travel up is stroke down; tread travel up is tyre compression (z_u − z_r falls)
         buf[:, 4:7] *= -1.0
         return self.state
@@ -341,7 +344,7 @@ class Recorder:
         self.vel_index = np.concatenate(([0], plant._v_susp, plant._v_tyre))
         #: sensordata columns: the 16 corner z signals, CoG acceleration, wheel-centre heights
         self.sensor_index = np.concatenate(
-            (plant._i_sense, [plant._i_cog_acc], plant._i_wheel_xy[:, 0] + 2)
+            (plant._i_sense[:16], [plant._i_cog_acc], plant._i_wheel_xy[:, 0] + 2)
         )
         #: ctrl columns: suspension forces, motor torques
         self.ctrl_index = np.concatenate((plant._a_damper, plant._a_motor))

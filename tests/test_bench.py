@@ -1,0 +1,65 @@
+"""The benchmark runs and reports every figure; the fast paths agree with the plain ones."""
+
+import csv
+import math
+
+import numpy as np
+
+from unsprung.bench import run_bench
+from unsprung.compare import CompareSettings, run_compare
+from unsprung.road import load_road
+from unsprung.simulate import SimConfig, simulate_batch
+
+KEYS = {
+    "cpus", "plane_us", "road_us", "hfield_probe_us", "full_radius_us", "passive_us",
+    "uns_us", "stft_us", "uns_real_time_factor", "stft_per_corner_us_1car",
+    "stft_per_corner_us_10car", "peer_s_per_sim_s", "mujoco_s_per_sim_s", "peer_vdv_v",
+    "mujoco_vdv_v", "one_run_peak_rss_mb", "ratio_closed_loop_uns_to_bare_road",
+    "ratio_closed_loop_uns_to_bare_plane", "ratio_peer_to_mujoco_per_sim_s",
+}  # fmt: skip
+
+
+def test_quick_benchmark_has_every_figure():
+    res = run_bench(full=False, rounds=1)
+    assert KEYS <= set(res)
+    for key in KEYS:
+        assert math.isfinite(res[key]) and res[key] > 0, key
+    # the scipy peer is a cross-check too: the same car, the same UNS law, a small road
+    assert abs(res["peer_vdv_v"] / res["mujoco_vdv_v"] - 1) < 0.05
+
+
+def test_worker_processes_give_the_in_process_kpis(tmp_path):
+    road = tmp_path / "r.toml"
+    road.write_text('name = "r"\ndescription = "r"\nlength_m = 16.0\nwidth_m = 4.0\nseed = 3\n'
+                    "lead_in_m = 8.0\ntaper_m = 1.0\nrun_out_m = 6.0\n[surface.iso8608]\n"
+                    'class = "D"\n')  # fmt: skip
+    tables = []
+    for jobs in (1, 2):
+        out = tmp_path / f"j{jobs}"
+        run_compare(CompareSettings(roads=[str(road), "flat"], speeds=[36.0, 72.0],
+                                    controllers=["passive", "stft"], out=out, rrd=False,
+                                    jobs=jobs))  # fmt: skip
+        rows = list(csv.DictReader((out / "kpis.csv").open()))
+        tables.append([{k: v for k, v in r.items() if k != "wall_time_s"} for r in rows])
+    assert tables[0] == tables[1]
+
+
+def test_patches_planned_ahead_match_patches_planned_every_step():
+    # The fast path plans ten steps of ground patches at once, extrapolating each probe's x
+    # at its speed. At 10 km/h over two potholes the wheel centres stay within 0.1 mm RMS of
+    # the path planned every step (measured 0.018 mm) and the KPIs within 0.1 % (measured
+    # ≤ 0.03 %). At 60 km/h the wheels fly off the pothole edges, where any perturbation
+    # (two-step planning too) moves the landings: there the centres differ by ~0.6 mm RMS
+    # and the doses by ≤ 0.2 %, so only the doses are held, to 1 %.
+    road = load_road("gerotek_potholes").window(36.0, 16.0)
+    (every,) = simulate_batch(road, 10.0, ["uns"], config=SimConfig(patch_lookahead=1))
+    (ahead,) = simulate_batch(road, 10.0, ["uns"], config=SimConfig(patch_lookahead=10))
+    diff = every.trace.wheel_z - ahead.trace.wheel_z
+    assert np.sqrt(np.mean(diff**2)) < 1e-4
+    for key in ("a_peak", "vdv_v", "vdv_ms", "sigma_fz", "e_c"):
+        assert abs(ahead.kpis[key] / every.kpis[key] - 1) < 1e-3, key
+    fast = load_road("gerotek_potholes").window(36.0, 26.0)
+    (every,) = simulate_batch(fast, 60.0, ["uns"], config=SimConfig(patch_lookahead=1))
+    (ahead,) = simulate_batch(fast, 60.0, ["uns"], config=SimConfig(patch_lookahead=10))
+    for key in ("vdv_v", "vdv_ms", "sigma_fz", "e_c"):
+        assert abs(ahead.kpis[key] / every.kpis[key] - 1) < 0.01, key
