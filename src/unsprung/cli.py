@@ -60,6 +60,5 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
-
 if __name__ == "__main__":
     raise SystemExit(main())

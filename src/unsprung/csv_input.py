@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from unsprung.errors import InputError
+from unsprung.fileio import read_text
 from unsprung.weighting import MIN_SAMPLE_RATE_HZ
 
 #: Relative deviation of a time step from the median step still counted as uniform. CSV
@@ -41,19 +42,7 @@ class Record:
 
 
 def _read_text(path: Path) -> str:
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"{path}: is a directory, not a CSV file") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise InputError(f"{path}: line {line}: not UTF-8 text (byte {exc.start})") from None
+    text = read_text(path, "CSV file")
     if "\x00" in text:
         line = text[: text.index("\x00")].count("\n") + 1
         raise InputError(f"{path}: line {line}: NUL byte in a text file")

@@ -28,6 +28,31 @@ def _current_umask() -> int:
 _UMASK = _current_umask()
 
 
+def read_text(path: str | os.PathLike, kind: str = "text file") -> str:
+    """The UTF-8 text of an input file (a BOM is dropped), or :class:`InputError`.
+
+    The error names the file and, for bytes that are not UTF-8, the line and the offset;
+    ``kind`` says what the file should have been ("CSV file", "road file").
+    """
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: is a directory, not a {kind}") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read: {exc.strerror}") from None
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise InputError(
+            f"{path}: line {line}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset"
+            f" {exc.start})"
+        ) from None
+
+
 def ensure_dir(path: str | os.PathLike) -> Path:
     """Create ``path`` (and parents) as a directory, or raise :class:`InputError`."""
     path = Path(path)

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from unsprung import fileio
 from unsprung.errors import InputError
 
 #: ISO 8608 class means G(φ0) at φ0 = 0.1 cycles/m, m³ (ISO 8608:2016, Table 1).
@@ -468,22 +469,7 @@ def _multiple_of(t: _Table, key: str, value: float, step: float, step_key: str) 
 
 def read_text(path: Path) -> str:
     """The UTF-8 text of a road file, or :class:`InputError` naming the file."""
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"{path}: is a directory, not a road file") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read: {exc.strerror}") from None
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise InputError(
-            f"{path}: line {line}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset"
-            f" {exc.start})"
-        ) from None
+    return fileio.read_text(path, "road file")
 
 
 def parse_spec(data: dict, path: Path | str = "<road>", toml_path: Path | None = None) -> RoadSpec:
