@@ -34,7 +34,8 @@ ALL_NAMES = [
 
 
 def test_registry_has_every_cli_name():
-    assert sorted(law_names()) == sorted(ALL_NAMES)
+    # the sixteen names, and the two thesis-crossover variants of the mixed laws
+    assert sorted(law_names()) == sorted([*ALL_NAMES, "frs-qc", "stft-qc"])
     for name in ALL_NAMES:
         spec = get_law(name)
         for p in spec.params.values():
@@ -186,6 +187,15 @@ def test_stft_rejects_bad_settings():
     ctrl = build_controller("stft", [IWM])
     with pytest.raises(ValueError, match="sensor period"):
         ctrl.reset(1, 0.003)  # 3 ms is not a whole fraction of 10 ms
+
+
+def test_qc_variants_use_the_quarter_car_crossovers_and_their_own_name():
+    from unsprung.quarter_car import QuarterCar, crossovers_hz
+
+    front = QuarterCar(m_s=429.0, m_u=69.0, k_s=25e3, c_s=2500.0, k_t=300e3, c_t=100.0)
+    ctrl = build_controller("stft-qc", [front] * 4)
+    assert ctrl.name == "stft-qc"
+    np.testing.assert_allclose(ctrl.crossovers[0], crossovers_hz(IWM), atol=1e-4)
 
 
 def test_mixed_controllers_take_crossovers_from_the_corner():

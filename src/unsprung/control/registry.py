@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 from unsprung.control import controllers as c
 from unsprung.errors import InputError
-from unsprung.quarter_car import QuarterCar
+from unsprung.quarter_car import IWM, QuarterCar, crossovers_hz
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,13 @@ _ALPHA = Param(
 )
 _CROSS = Param(
     None, "Hz", "SH/UNS crossovers f1 < f2 < ...; default: from each corner's quarter car"
+)
+
+#: The thesis used its quarter car's crossovers (Table 3.2 car) on the full car too.
+_QC_CROSS = Param(
+    tuple(round(f, 4) for f in crossovers_hz(IWM)),
+    "Hz",
+    "SH/UNS crossovers of the IWM quarter car of Table 3.2, for every corner",
 )
 
 LAWS: dict[str, LawSpec] = {
@@ -87,6 +94,28 @@ LAWS: dict[str, LawSpec] = {
             ("zs_dot", "zs_ddot", "zu_dot"),
             {
                 "crossovers_hz": _CROSS,
+                "fs_hz": Param(100.0, "Hz", "sample rate of the sprung accelerometer (eq. 4.14)"),
+                "window_s": Param(2.0, "s", "Hamming window length (bin 1/window_s)"),
+                "zero_pad": Param(1, "-", "FFT length as a multiple of the window"),
+                "interpolate": Param(False, "-", "parabolic peak interpolation"),
+            },
+        ),
+        LawSpec(
+            "frs-qc",
+            c.FRSMixed,
+            "mixed",
+            "FRS with the IWM quarter car's three crossovers on every corner (as the thesis)",
+            ("zs_dot", "zs_ddot", "zu_dot"),
+            {"crossovers_hz": _QC_CROSS},
+        ),
+        LawSpec(
+            "stft-qc",
+            c.STFTMixed,
+            "mixed",
+            "STFT with the IWM quarter car's three crossovers on every corner (as the thesis)",
+            ("zs_dot", "zs_ddot", "zu_dot"),
+            {
+                "crossovers_hz": _QC_CROSS,
                 "fs_hz": Param(100.0, "Hz", "sample rate of the sprung accelerometer (eq. 4.14)"),
                 "window_s": Param(2.0, "s", "Hamming window length (bin 1/window_s)"),
                 "zero_pad": Param(1, "-", "FFT length as a multiple of the window"),
@@ -191,4 +220,6 @@ def build_controller(name: str, corners: Sequence[QuarterCar], **overrides) -> c
         )
     params = {k: p.default for k, p in spec.params.items()}
     params.update(overrides)
-    return spec.cls(corners, **params)
+    controller = spec.cls(corners, **params)
+    controller.name = name  # a variant (frs-qc) goes by its own name in tables and traces
+    return controller
