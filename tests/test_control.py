@@ -34,8 +34,8 @@ ALL_NAMES = [
 
 
 def test_registry_has_every_cli_name():
-    # the sixteen names, and the two thesis-crossover variants of the mixed laws
-    assert sorted(law_names()) == sorted([*ALL_NAMES, "frs-qc", "stft-qc"])
+    # the sixteen names, the thesis-crossover variants and the eq. 4.16 diagnostic
+    assert sorted(law_names()) == sorted([*ALL_NAMES, "frs-qc", "stft-qc", "frs-printed"])
     for name in ALL_NAMES:
         spec = get_law(name)
         for p in spec.params.values():
@@ -211,3 +211,25 @@ def test_mixed_controllers_take_crossovers_from_the_corner():
     assert given.crossovers[0].tolist() == [1.0, 5.0, 6.0]
     with pytest.raises(ValueError, match="increasing"):
         build_controller("frs", [IWM], crossovers_hz=(5.0, 1.0, 6.0))
+
+
+def test_frs_printed_is_skyhook_above_f1_only():
+    # Eq. 4.16 as printed: the (not faster than f2 and faster than f3) clause is empty for
+    # f2 < f3, so the selector reduces to "faster than f1". On a pure sine of w rad/s,
+    # "faster than ω" holds for the fraction (2/π)·arctan(w/ω) of the period (eq. 4.11):
+    # mostly UNS below f1 = 1.75 Hz (0.5 Hz: 18 % SH), mostly SH above it (5 Hz: 78 %),
+    # whatever f2 and f3 say. 4001 samples over whole periods resolve the fraction to 0.1 %.
+    from unsprung.quarter_car import crossovers_hz
+
+    ctrl = build_controller("frs-printed", [IWM])
+    t = np.linspace(0.0, 2.0, 4001)
+    for f_hz, expect_sh in ((0.5, False), (5.0, True), (20.0, True)):
+        w = 2 * np.pi * f_hz
+        zs_dot, zs_ddot = np.sin(w * t), w * np.cos(w * t)
+        state = type("S", (), {"zs_dot": zs_dot[:, None], "zs_ddot": zs_ddot[:, None]})
+        frac = ctrl.select_skyhook(state).mean()
+        w1 = 2 * np.pi * crossovers_hz(IWM)[0]
+        np.testing.assert_allclose(frac, 2 / np.pi * np.arctan(w / w1), atol=0.01)
+        assert (frac > 0.5) == expect_sh
+    with pytest.raises(ValueError, match="three crossovers"):
+        build_controller("frs-printed", [IWM], crossovers_hz=(1.0, 2.0))

@@ -155,13 +155,21 @@ DISCUSSION = """## Where and why we differ
   Table 2.2's heavy passive dampers (2500/3000 N·s/m) each corner's SH and UNS responses cross
   only once (about 1.6 Hz front, 2.2 Hz rear), so our mixed controllers switch between SH below
   that and UNS above it; the thesis quotes the quarter car's three crossovers.
+- **FRS.** The thesis's full-car FRS is worse than passive in VDV_v on every road (by 3–18 %);
+  ours is better on every road. Neither the quarter car's three crossovers (`frs-qc`) nor
+  eq. 4.16 read exactly as printed (`frs-printed`: SH above f1, UNS below, since its second
+  clause is empty) makes it worse than passive here: measured VDV_v ratios 0.77–0.89 and
+  0.90–0.99 of passive over the eight cases, so the thesis's FRS result is not explained by
+  its band logic. Some behaviour of its Simulink/CarMaker FRS that the text does not describe
+  (sensor noise, filtering, a different switching implementation) would be needed.
 - **Tyre.** MF-Swift has a contact patch and an enveloping (effective road) model and belt
   dynamics; ours is a point-like rigid wheel of radius 0.31 m on a 300 kN/m vertical spring
   with Coulomb friction. Short features (25 mm corrugations every 0.75 m, pothole edges) reach
   our hubs almost unfiltered, which shows first in σ_Fz and a_peak.
 - **Roads.** Gerotek's measured profiles are not public. Ours have Table 2.3's roughness
-  statistics over 0.1–10 cycles/m and features whose sizes we chose (see `roads/*.toml`), so
-  they are statistically like the test roads, not the same roads. With n = 2.9 the fatigue
+  statistics (fitted over 0.1–10 cycles/m, generated over 0.1–20) and features whose sizes we
+  chose (see `roads/*.toml`), so they are statistically like the test roads, not the same
+  roads. With n = 2.9 the fatigue
   road's A puts far more power into the 0.1–1 cycles/m band than the thesis's responses
   suggest (its 60 km/h a_peak and σ_Fz are several times the thesis's); if Table 2.3's A were
   per rad/m rather than cycles/m the road would be 5× smoother in amplitude.

@@ -244,6 +244,30 @@ class FRSMixed(MixedSkyhookUNS):
         return laws.frs_selects_skyhook(s.zs_dot, s.zs_ddot, self.crossovers)
 
 
+class FRSPrinted(MixedSkyhookUNS):
+    """FRS with eq. 4.16's condition exactly as printed — a diagnostic, not the thesis's intent.
+
+    As printed, SH when ``faster(f1) or (not faster(f2) and faster(f3))``; with f2 < f3 the
+    second clause can never hold, so the law is SH above f1 and UNS below it — UNS at the
+    body resonance, the opposite of the text (DESIGN §7.2). It exists to test whether the
+    thesis's FRS results came from this reading.
+    """
+
+    name = "frs-printed"
+
+    def __init__(self, corners, **params):
+        super().__init__(corners, **params)
+        if self.crossovers.shape[-1] != 3:
+            raise ValueError(
+                f"frs-printed: eq. 4.16 needs three crossovers, got {self.crossovers[0].tolist()}"
+            )
+
+    def select_skyhook(self, s):
+        omega = 2 * np.pi * np.asarray(self.crossovers, dtype=float)  # Hz → rad/s
+        faster = [laws.faster_than(s.zs_dot, s.zs_ddot, omega[..., i]) for i in range(3)]
+        return faster[0] | (~faster[1] & faster[2])
+
+
 class STFTMixed(MixedSkyhookUNS):
     """Mixed SH/UNS switched by an STFT estimate of the sprung-acceleration frequency."""
 

@@ -109,6 +109,14 @@ LAWS: dict[str, LawSpec] = {
             {"crossovers_hz": _QC_CROSS},
         ),
         LawSpec(
+            "frs-printed",
+            c.FRSPrinted,
+            "mixed",
+            "diagnostic: eq. 4.16 as printed (SH above f1, UNS below), quarter-car crossovers",
+            ("zs_dot", "zs_ddot", "zu_dot"),
+            {"crossovers_hz": _QC_CROSS},
+        ),
+        LawSpec(
             "stft-qc",
             c.STFTMixed,
             "mixed",
