@@ -181,6 +181,27 @@ def test_stft_tracks_a_slow_chirp():
     assert np.max(np.abs(est_f[after] - lagged[after])) < est.bin_hz
 
 
+def test_stft_controller_switches_by_the_band_of_its_latest_estimate():
+    # the band is computed once per sensor sample and held between samples; the force
+    # must be what the band logic gives for the estimate current at every control step
+    rng = np.random.default_rng(3)
+    ctrl = build_controller("stft", [IWM, IWM])
+    ctrl.reset(3, 1e-3)
+    t = np.arange(4000) * 1e-3
+    wave = np.sin(2 * np.pi * np.array([0.8, 5.0, 12.0])[:, None, None] * t)  # (3, 1, n)
+    for i in range(t.size):
+        zs_ddot = wave[..., i] + 0.05 * rng.standard_normal((3, 2))
+        zs_dot, zu_dot = rng.standard_normal((2, 3, 2))
+        s = _state([zs_dot, zs_ddot, zu_dot, np.zeros((3, 2)), np.zeros((3, 2))])
+        f = ctrl(s)
+        use_sh = laws.band_selects_skyhook(ctrl.f_est, ctrl.crossovers)
+        expect = np.where(use_sh, laws.skyhook(s.zs_dot, IWM.c_a), laws.uns(s.zu_dot, IWM.c_a))
+        np.testing.assert_array_equal(f, expect)
+    # after the window filled, the three sines sit in SH, UNS and UNS bands (f1 1.75 Hz,
+    # f2 8.7 Hz, f3 9.6 Hz: 12 Hz is above f3)
+    np.testing.assert_array_equal(ctrl.mode[:, 0], [0, 1, 1])
+
+
 def test_stft_rejects_bad_settings():
     with pytest.raises(ValueError, match="zero_pad"):
         STFTEstimator(zero_pad=0)

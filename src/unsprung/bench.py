@@ -90,19 +90,21 @@ def step_costs(rounds: int = 5, n: int = 2000) -> dict:
     def add(key, value):
         samples.setdefault(key, []).append(value)
 
-    for _ in range(rounds):
+    names = ("passive", "uns", "stft")
+    for r in range(rounds):
         plane_us = 1e6 * _median_time(lambda: _steps(plane, d, n), 1) / n
         road_us = 1e6 * _median_time(road_steps, 1) / n
         add("plane_us", plane_us)
         add("road_us", road_us)
-        for name in ("passive", "uns", "stft"):
+        # rotate the order: the first run after the bare steps was measured slower
+        for name in names[r % 3 :] + names[: r % 3]:
             run = simulate(road, SPEED_KMH, name)
             us = 1e6 * run.loop_wall_s / run.trace.t.size
             add(f"{name}_us", us)
             add(f"ratio_closed_loop_{name}_to_bare_road", us / road_us)
             add(f"ratio_closed_loop_{name}_to_bare_plane", us / plane_us)
     out = {k: statistics.median(v) for k, v in samples.items()}
-    for name in ("passive", "uns", "stft"):
+    for name in names:
         out[f"{name}_real_time_factor"] = 1e-3 / (out[f"{name}_us"] * 1e-6)
     for contact, steps in (("hfield-probe", n), ("full-radius", n // 10)):
         m, _ = build_car(road, contact=contact)

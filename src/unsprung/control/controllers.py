@@ -298,7 +298,9 @@ class STFTMixed(MixedSkyhookUNS):
         self.f_est[...] = 0.0
 
     def select_skyhook(self, s):
+        # the estimate, and so the band, only changes on a sensor sample (every `every` steps)
         if self._calls % self.every == 0:
             self.f_est[...] = self.estimator.push(s.zs_ddot)
+            self._use_sh = laws.band_selects_skyhook(self.f_est, self.crossovers)
         self._calls += 1
-        return laws.band_selects_skyhook(self.f_est, self.crossovers)
+        return self._use_sh
