@@ -145,6 +145,33 @@ def test_compare_checks_every_name_before_the_first_run(tmp_path, capsys):
     assert not out.exists()
 
 
+def test_jobs_option_reaches_the_comparison_and_the_study(monkeypatch, capsys):
+    # the options are passed on (a review found --jobs parsed and then dropped), and a
+    # count below one is refused before any work
+    import unsprung.compare
+    import unsprung.qc_study
+
+    seen = {}
+
+    def fake_compare(settings, progress=None):
+        seen["compare"] = settings.jobs
+        raise SystemExit(0)
+
+    def fake_study(out, progress=print, jobs=None):
+        seen["study"] = jobs
+        return {}
+
+    monkeypatch.setattr(unsprung.compare, "run_compare", fake_compare)
+    monkeypatch.setattr(unsprung.qc_study, "run_study", fake_study)
+    with pytest.raises(SystemExit):
+        main(["compare", "--jobs", "1", "--no-rrd"])
+    main(["qc", "study", "--jobs", "3", "--out", "unused"])
+    assert seen == {"compare": 1, "study": 3}
+    for argv in (["compare", "--jobs", "0"], ["qc", "study", "--jobs", "-2"]):
+        assert main(argv) == 2
+        assert "--jobs must be at least 1" in capsys.readouterr().err
+
+
 def test_a_failed_run_is_reported_and_the_others_go_on(tmp_path):
     from unsprung.control.controllers import Controller
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from unsprung.commands.run import _speed
+from unsprung.commands.arguments import add_jobs_option, speed_kmh
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -19,7 +19,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "fig_<road>_<speed>.png and runs/<road>_<speed>_<controller>.rrd.",
     )
     p.add_argument("--roads", nargs="+", default=list(DEFAULT_ROADS), metavar="ROAD")
-    p.add_argument("--speeds", nargs="+", type=_speed, default=list(DEFAULT_SPEEDS), metavar="KMH")
+    p.add_argument(
+        "--speeds", nargs="+", type=speed_kmh, default=list(DEFAULT_SPEEDS), metavar="KMH"
+    )
     p.add_argument("--controllers", nargs="+", default=list(DEFAULT_CONTROLLERS), metavar="NAME")
     p.add_argument(
         "--vehicle",
@@ -29,13 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--out", default="results", metavar="DIR", help="output directory")
     p.add_argument("--no-rrd", action="store_true", help="do not write rerun recordings")
-    p.add_argument(
-        "--jobs",
-        type=int,
-        default=None,
-        metavar="N",
-        help="worker processes (default: one per CPU; 1 runs in this process)",
-    )
+    add_jobs_option(p)
     p.set_defaults(func=run)
 
 
@@ -49,6 +45,7 @@ def run(args: argparse.Namespace) -> int:
         vehicle=args.vehicle,
         out=Path(args.out),
         rrd=not args.no_rrd,
+        jobs=args.jobs,
     )
     result = run_compare(settings, terminal_progress())
     failed = [r for r in result.rows if r["status"] != "ok"]

@@ -7,6 +7,7 @@ import json
 import math
 import sys
 
+from unsprung.commands.arguments import add_jobs_option
 from unsprung.errors import InputError
 from unsprung.quarter_car import IWM, QuarterCar
 
@@ -67,6 +68,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = qsub.add_parser("study", help="rebuild the thesis's quarter-car figures and tables")
     p.add_argument("--out", default="results/qc", metavar="DIR", help="output directory")
+    add_jobs_option(p)
     p.set_defaults(func=run_study)
 
 
@@ -123,6 +125,6 @@ def run_frf(args: argparse.Namespace) -> int:
 def run_study(args: argparse.Namespace) -> int:
     from unsprung.qc_study import run_study as study
 
-    study(args.out, progress=lambda msg: print(msg, file=sys.stderr, flush=True))
+    study(args.out, progress=lambda msg: print(msg, file=sys.stderr, flush=True), jobs=args.jobs)
     print(f"{args.out}/summary.md")
     return 0

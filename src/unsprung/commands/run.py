@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
+
+from unsprung.commands.arguments import speed_kmh
 
 #: Keys of ``unsprung run --json``, in order.
 RUN_KEYS = (
@@ -29,20 +30,10 @@ RUN_KEYS = (
 )
 
 
-def _speed(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not math.isfinite(value) or not 0 < value <= 200:
-        raise argparse.ArgumentTypeError(f"speed {text} km/h is outside (0, 200]")
-    return value
-
-
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("run", help="drive the full car over a road and print its KPIs")
     p.add_argument("--road", required=True, help="bundled road name, road TOML or .crg file")
-    p.add_argument("--speed", required=True, type=_speed, metavar="KMH", help="speed, km/h")
+    p.add_argument("--speed", required=True, type=speed_kmh, metavar="KMH", help="speed, km/h")
     p.add_argument("--controller", default="passive", metavar="NAME", help="suspension law")
     p.add_argument(
         "--vehicle",

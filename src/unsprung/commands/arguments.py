@@ -1,0 +1,39 @@
+"""Argument types shared by the commands: each rejects a bad value with its own message."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def speed_kmh(text: str) -> float:
+    """A driving speed in km/h, in (0, 200]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value) or not 0 < value <= 200:
+        raise argparse.ArgumentTypeError(f"speed {text} km/h is outside (0, 200]")
+    return value
+
+
+def worker_count(text: str) -> int:
+    """A number of worker processes, at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--jobs must be at least 1, got {value}")
+    return value
+
+
+def add_jobs_option(p: argparse.ArgumentParser) -> None:
+    """``--jobs N``: worker processes (default one per CPU; 1 runs in this process)."""
+    p.add_argument(
+        "--jobs",
+        type=worker_count,
+        default=None,
+        metavar="N",
+        help="worker processes (default: one per CPU; 1 runs in this process)",
+    )
