@@ -10,7 +10,7 @@ from scipy import signal
 
 from unsprung.cli import main
 from unsprung.resources import example_record
-from unsprung.weighting import WV
+from unsprung.weighting import WV, get_weighting
 
 
 def _write_csv(path, t, a, header="t,a_z"):
@@ -84,9 +84,24 @@ def test_column_selection_and_table(tmp_path, capsys):
     assert "vdv_v" in capsys.readouterr().out
 
 
-def test_example_record_scores(capsys):
+def test_example_record_scores_as_its_spectrum_predicts(capsys):
+    # The bundled record (scripts/make_example_record.py) is the linear Table 3.2 quarter
+    # car at 60 km/h on ISO 8608 class C (G(φ0) = 256e-6 m³), as a sum of cosines over
+    # 0.01–10 cycles/m. Its weighted RMS is predicted by ∫|Wv·H|² G df from the closed-form
+    # acceleration FRF; for a Gaussian signal E[a⁴] = 3σ⁴, so VDV ≈ σ (3T)^¼. Over twelve
+    # phase seeds the 20 s records scatter about these predictions by 2.2 % (aw) and 3.0 %
+    # (VDV) at 1σ with no bias, so 3σ bounds are 7 % and 9 %.
     r = _run_json(capsys, str(example_record()))
-    assert 0.1 < r["vdv_v"] < 100.0
+    m_s, m_u, k_s, c_s, k_t, v = 480.0, 100.0, 30e3, 1200.0, 300e3, 60 / 3.6
+    phi = np.linspace(0.01, 10.0, 4000)
+    amp2 = 2 * 256e-6 * (phi / 0.1) ** -2 * (phi[1] - phi[0])  # cosine amplitudes², m²
+    s = 2j * np.pi * v * phi
+    p = c_s * s + k_s
+    h_acc = s**2 * k_t * p / ((m_s * s**2 + p) * (m_u * s**2 + p + k_t) - p**2)
+    wv = get_weighting("wv").magnitude(v * phi)
+    aw = np.sqrt(np.sum(np.abs(wv * h_acc) ** 2 * amp2 / 2))
+    assert r["aw_v"] == pytest.approx(aw, rel=0.07)
+    assert r["vdv_v"] == pytest.approx(aw * (3 * r["duration_s"]) ** 0.25, rel=0.09)
 
 
 def _error(capsys, *argv):
@@ -103,7 +118,7 @@ def test_bad_inputs_give_one_line_errors(tmp_path, capsys):
     assert "empty" in _error(capsys, str(empty))
 
     fs = 1000.0
-    t = np.arange(50) / fs
+    t = np.arange(2500) / fs  # 2.5 s: long enough to be scored
     good = _write_csv(tmp_path / "good.csv", t, np.zeros_like(t))
     err = _error(capsys, str(good), "--column", "acc")
     assert "good.csv" in err and "'acc'" in err
@@ -124,7 +139,7 @@ def test_bad_inputs_give_one_line_errors(tmp_path, capsys):
     err = _error(capsys, str(back))
     assert "line 22" in err and "'t'" in err and "increase" in err
 
-    gap = _write_csv(tmp_path / "gap.csv", np.delete(t, 30), np.zeros(49))
+    gap = _write_csv(tmp_path / "gap.csv", np.delete(t, 30), np.zeros(t.size - 1))
     err = _error(capsys, str(gap))
     assert "non-uniform" in err and "line 32" in err  # t[30] dropped: data row 30 is line 32
 
@@ -132,6 +147,17 @@ def test_bad_inputs_give_one_line_errors(tmp_path, capsys):
     slow = _write_csv(tmp_path / "slow.csv", slow_t, np.zeros(50))
     err = _error(capsys, str(slow))
     assert "slow.csv" in err and "50 Hz" in err
+
+    lines = good.read_text().splitlines()
+    lines[40] += ",2"  # one field more than the header: which column is it?
+    extra = tmp_path / "extra.csv"
+    extra.write_text("\n".join(lines) + "\n")
+    err = _error(capsys, str(extra))
+    assert "line 41" in err and "3 fields" in err and "header has 2" in err
+
+    short = _write_csv(tmp_path / "short.csv", t[:1999], np.zeros(1999))  # 1.999 s
+    err = _error(capsys, str(short))
+    assert "short.csv" in err and "1.999 s long" in err
 
     text = tmp_path / "text.csv"
     text.write_text("t,a\n0.0,1\n0.001,abc\n")

@@ -118,7 +118,9 @@ def test_frs_fraction_matches_eq_4_11(ratio):
     amp = 0.3
     faster = laws.faster_than(amp * np.sin(omega * t), amp * omega * np.cos(omega * t), alpha)
     expected = 2 / np.pi * np.arcsin(omega / np.hypot(alpha, omega))
-    assert faster.mean() == pytest.approx(expected, abs=0.02)
+    # 1e5 samples per period: each of the four switches per period is placed to within one
+    # sample, so the fraction is exact to 4e-5
+    assert faster.mean() == pytest.approx(expected, abs=1e-4)
 
 
 def test_band_logic_of_design_7_2():
@@ -239,18 +241,19 @@ def test_frs_printed_is_skyhook_above_f1_only():
     # f2 < f3, so the selector reduces to "faster than f1". On a pure sine of w rad/s,
     # "faster than ω" holds for the fraction (2/π)·arctan(w/ω) of the period (eq. 4.11):
     # mostly UNS below f1 = 1.75 Hz (0.5 Hz: 18 % SH), mostly SH above it (5 Hz: 78 %),
-    # whatever f2 and f3 say. 4001 samples over whole periods resolve the fraction to 0.1 %.
+    # whatever f2 and f3 say. 1e5 samples over one period place each switch to a sample,
+    # so the fraction is exact to 4e-5.
     from unsprung.quarter_car import crossovers_hz
 
     ctrl = build_controller("frs-printed", [IWM])
-    t = np.linspace(0.0, 2.0, 4001)
-    for f_hz, expect_sh in ((0.5, False), (5.0, True), (20.0, True)):
+    w1 = 2 * np.pi * crossovers_hz(IWM)[0]
+    for f_hz, expect_sh in ((0.5, False), (5.0, True), (9.2, True), (20.0, True)):
         w = 2 * np.pi * f_hz
+        t = (np.arange(100_000) + 0.5) / 100_000 / f_hz
         zs_dot, zs_ddot = np.sin(w * t), w * np.cos(w * t)
         state = type("S", (), {"zs_dot": zs_dot[:, None], "zs_ddot": zs_ddot[:, None]})
         frac = ctrl.select_skyhook(state).mean()
-        w1 = 2 * np.pi * crossovers_hz(IWM)[0]
-        np.testing.assert_allclose(frac, 2 / np.pi * np.arctan(w / w1), atol=0.01)
+        np.testing.assert_allclose(frac, 2 / np.pi * np.arctan(w / w1), atol=1e-4)
         assert (frac > 0.5) == expect_sh
     with pytest.raises(ValueError, match="three crossovers"):
         build_controller("frs-printed", [IWM], crossovers_hz=(1.0, 2.0))

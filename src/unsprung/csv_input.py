@@ -24,6 +24,11 @@ from unsprung.weighting import MIN_SAMPLE_RATE_HZ
 #: and far below a dropped sample (100 %).
 UNIFORM_STEP_TOLERANCE = 0.01
 
+#: Shortest record scored, s: one period of 0.5 Hz, the low edge of the Wk/Wv band. A
+#: shorter record cannot hold the vibration the weighting is built for; its dose would be
+#: a number without a meaning.
+MIN_DURATION_S = 2.0
+
 
 @dataclass(frozen=True)
 class Record:
@@ -66,6 +71,11 @@ def _parse_rows(path: Path, text: str) -> tuple[list[str], list[tuple[int, list[
     except csv.Error as exc:
         raise InputError(f"{path}: line {reader.line_num}: malformed CSV: {exc}") from None
     assert header is not None
+    for line, row in rows:
+        if len(row) > len(header) and any(c.strip() for c in row[len(header) :]):
+            raise InputError(
+                f"{path}: line {line}: {len(row)} fields, the header has {len(header)}"
+            )
     if len(set(header)) != len(header):
         dup = next(h for h in header if header.count(h) > 1)
         raise InputError(f"{path}: header: column {dup!r} appears twice")
@@ -117,6 +127,11 @@ def _sample_rate(path: Path, time_column: str, t: np.ndarray, lines: list[int]) 
             f"{path}: column {time_column!r}: sample rate {fs:g} Hz is below the"
             f" {MIN_SAMPLE_RATE_HZ:g} Hz that ISO weighting needs"
         )
+    if t.size / fs < MIN_DURATION_S:
+        raise InputError(
+            f"{path}: column {time_column!r}: the record is {t.size / fs:g} s long; at least"
+            f" {MIN_DURATION_S:g} s is needed (one period of the 0.5 Hz band edge)"
+        )
     return fs
 
 
@@ -135,8 +150,9 @@ def read_record(path: str | Path, time_column: str = "t", column: str | None = N
     Raises
     ------
     InputError
-        Empty file, missing column, a value that is not a finite number, a time column that
-        does not increase or is not uniform, or a sample rate under 100 Hz.
+        Empty file, missing column, a row with more fields than the header, a value that is
+        not a finite number, a time column that does not increase or is not uniform, a
+        sample rate under 100 Hz, or a record shorter than :data:`MIN_DURATION_S`.
     """
     path = Path(path)
     header, rows = _parse_rows(path, _read_text(path))
