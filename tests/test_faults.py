@@ -246,3 +246,25 @@ def test_bad_sim_config_names_the_field():
         SimConfig(timestep=-1.0)
     with pytest.raises(InputError, match="control_every must be an integer"):
         SimConfig(control_every=1.5)
+
+
+@pytest.mark.parametrize(
+    ("change", "words"),
+    [
+        # 1.9 m < the 1.6 m track + 2 × 0.2 m of room: refused, not "left the road" later
+        (("width_m = 4.0", "width_m = 1.9"), ["width_m 1.9 m", "too narrow", "2 m"]),
+        # no lead-in and a 1 m taper: the scored section starts at 1 m, but the car's front
+        # axle starts 1 m + its wheelbase onto the road
+        (("lead_in_m = 8.0", "lead_in_m = 0.0"), ["starts at 1 m", "lengthen lead_in_m"]),
+    ],
+)
+def test_a_road_the_car_cannot_drive_is_refused_before_any_run(tmp_path, change, words):
+    path = tmp_path / "bad.toml"
+    path.write_text(SHORT_ROAD.replace(*change))
+    with pytest.raises(InputError) as err:
+        simulate_batch(path, 60.0, ["passive"])
+    assert str(path) in str(err.value) and all(w in str(err.value) for w in words)
+    out = tmp_path / "never"
+    argv = ["compare", "--roads", "flat", str(path), "--speeds", "60", "--out", str(out)]
+    assert main([*argv, "--controllers", "passive"]) == 2
+    assert not out.exists()

@@ -29,8 +29,9 @@ from unsprung import __version__
 from unsprung.control.registry import get_law
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_text
+from unsprung.plant import check_road_fits
 from unsprung.simulate import Case, SimConfig, check_speed, simulate_cases
-from unsprung.vehicle import CORNERS, car_spec
+from unsprung.vehicle import CORNERS, build_car, car_spec
 
 DEFAULT_ROADS = (
     "gerotek_parallel_corrugations",
@@ -109,7 +110,11 @@ def validate(settings: CompareSettings) -> list:
     if len(set(names)) != len(names):
         raise InputError(f"a controller is listed twice: {', '.join(names)}")
     car_spec(settings.vehicle)  # a named variant, or a model file that has every part
-    return [load_road(name) for name in settings.roads]
+    roads = [load_road(name) for name in settings.roads]
+    _, info = build_car(None, settings.vehicle)
+    for road in roads:
+        check_road_fits(road, info)  # wide enough, and a run-up before the scored section
+    return roads
 
 
 def run_row(run) -> dict:

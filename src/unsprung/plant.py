@@ -21,11 +21,48 @@ import numpy as np
 
 from unsprung.contact import MultiSurfaceGrid, SurfaceGrid, write_patches
 from unsprung.control.state import CornerState
-from unsprung.errors import SimulationError
+from unsprung.errors import InputError, SimulationError
 from unsprung.vehicle import CORNERS, CarInfo
 
 if TYPE_CHECKING:
     from unsprung.simulate import SimConfig
+
+
+#: The rear axle starts at least this far onto the road (m), so its ground patches lie on
+#: the road grid.
+REAR_AXLE_MIN_X_M = 1.0
+#: A car is off the road when a wheel track is within this of the road's edge (m).
+OFF_ROAD_MARGIN_M = 0.05
+#: Road beyond each wheel track a car needs (m): the edge margin plus room for the lateral
+#: controller's drift (under 0.07 m measured on every bundled road).
+LATERAL_ROOM_M = OFF_ROAD_MARGIN_M + 0.15
+
+
+def check_road_fits(road, info: CarInfo) -> None:
+    """Refuse a road the car cannot drive as the plant places it.
+
+    Raises
+    ------
+    InputError
+        Naming the road and ``width_m`` if it is narrower than the wheel tracks plus
+        :data:`LATERAL_ROOM_M` on each side, or ``lead_in_m`` if the car, rear axle
+        :data:`REAR_AXLE_MIN_X_M` onto the road, would start past the scored section.
+    """
+    where = road.source or road.name
+    width = float(road.y[-1] - road.y[0])
+    need = 2 * (float(np.max(np.abs(info.corner_y))) + LATERAL_ROOM_M)
+    if width < need - 1e-9:
+        raise InputError(
+            f"road {where}: width_m {width:g} m is too narrow for the car: its wheel tracks"
+            f" need {need:g} m ({LATERAL_ROOM_M:g} m beyond each)"
+        )
+    x_front = float(road.x[0]) + REAR_AXLE_MIN_X_M + info.wheelbase
+    if road.scored_start_m < x_front:
+        raise InputError(
+            f"road {where}: the scored section starts at {road.scored_start_m:g} m, before"
+            f" the car's front axle can start ({x_front:g} m); lengthen lead_in_m by at"
+            f" least {x_front - road.scored_start_m:.2f} m"
+        )
 
 
 def _joint_index(model, kind: str, attr: str) -> np.ndarray:
@@ -185,7 +222,8 @@ class FullCarPlant:
         start = np.array([r.scored_start_m for r in self.roads])
         end = np.array([r.scored_end_m for r in self.roads])
         lead = np.maximum(5.0, self.cfg.settle_s * v)
-        x_front = np.maximum(start - lead, 1.0 + info.wheelbase)
+        x0 = np.array([float(r.x[0]) for r in self.roads])
+        x_front = np.maximum(start - lead, x0 + REAR_AXLE_MIN_X_M + info.wheelbase)
         x_cog = x_front - info.front_axle_x
         self.batch.reset()
         self.qpos[:, 0] = x_cog
@@ -305,7 +343,7 @@ class FullCarPlant:
             elif np.any(self._liftoff_s[i] > cfg.max_liftoff_s):
                 c = CORNERS[int(np.argmax(self._liftoff_s[i]))]
                 reason = f"wheel {c} off the ground for over {cfg.max_liftoff_s:g} s"
-            elif abs(self.qpos[i, 1]) > half_width[i] - 0.05:
+            elif abs(self.qpos[i, 1]) > half_width[i] - OFF_ROAD_MARGIN_M:
                 reason = f"left the road (lateral offset {self.qpos[i, 1]:+.2f} m)"
             if reason:
                 self.errors[i] = SimulationError(reason, t, i)

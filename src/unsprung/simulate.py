@@ -34,7 +34,7 @@ from unsprung.control.controllers import Controller
 from unsprung.control.registry import build_controller
 from unsprung.errors import InputError
 from unsprung.loop import ControllerGroup, run_closed_loop
-from unsprung.plant import FullCarPlant, Recorder
+from unsprung.plant import FullCarPlant, Recorder, check_road_fits
 from unsprung.run import Run, build_trace, run_kpis
 from unsprung.vehicle import CarInfo, build_car, vehicle_label
 
@@ -170,6 +170,8 @@ def simulate_cases(
     model, info = build_car(
         road_of[0] if contact != "tangent" else None, vehicle, cfg.timestep, contact
     )
+    for road in roads.values():
+        check_road_fits(road, info)
     # sims ordered by controller, so that each controller object drives one block of cars
     keys = [_controller_key(c.controller) for c in cases]
     kinds = list(dict.fromkeys(keys))
