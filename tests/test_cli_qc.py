@@ -62,3 +62,8 @@ def test_ordering_agreement_counts_pairs():
     assert agree == total > 0
     flipped = {k: tuple(None if v is None else -v for v in row) for k, row in theirs.items()}
     assert ordering_agreement(flipped, theirs)[0] == 0
+
+
+def test_crossover_errors_name_the_parameters(capsys):
+    assert main(["qc", "crossovers", "--c-a", "0"]) == 2
+    assert "--c-a 0" in capsys.readouterr().err

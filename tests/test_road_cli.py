@@ -97,3 +97,17 @@ def test_plot(tmp_path, capsys):
     assert main(["roads", "plot", "gerotek_angled_corrugations", "-o", str(path)]) == 0
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert path.stat().st_size > 20_000
+
+
+def test_plot_of_a_flat_road_is_quiet_and_only_png(tmp_path, capsys):
+    import warnings
+
+    path = tmp_path / "flat.png"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a zero PSD on a log axis used to warn
+        assert main(["roads", "plot", "flat", "-o", str(path)]) == 0
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    capsys.readouterr()
+    jpg = tmp_path / "flat.jpg"
+    assert main(["roads", "plot", "flat", "-o", str(jpg)]) == 2
+    assert ".png" in capsys.readouterr().err and not jpg.exists()

@@ -229,6 +229,8 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
     if not _ok(passive):
         return None
     controllers = [c for c in group if c != "passive" and _ok(group[c])]
+    if not controllers:  # nothing to show relative to passive
+        return None
     thesis = full_car_table(road, speed)
     to_row = {v: k for k, v in ROW_CONTROLLER.items()}
     fig, ax = plt.subplots(figsize=(8, 4.2))
@@ -244,7 +246,8 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
             ref = [
                 t[label][COLUMNS.index(k)] / t["Nominal"][COLUMNS.index(k)] for k in FINDING_KEYS
             ]
-            ax.plot(pos, ref, "k_", markersize=14, mew=2, label="thesis" if i == 0 else None)
+            first = not any(ln.get_label() == "thesis" for ln in ax.lines)
+            ax.plot(pos, ref, "k_", markersize=14, mew=2, label="thesis" if first else None)
     ax.axhline(1.0, color="0.3", ls="--", lw=0.8)
     ax.set_xticks(x, [LABELS[k] for k in FINDING_KEYS])
     ax.set_ylabel("relative to passive")

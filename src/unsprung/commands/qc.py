@@ -76,10 +76,13 @@ def run_crossovers(args: argparse.Namespace) -> int:
     from unsprung.quarter_car import crossovers_hz
 
     qc = _quarter_car(args)
+    if qc.c_a == 0:
+        raise InputError("--c-a 0 N·s/m: with no active damping SH and UNS are both passive")
     try:
         found = crossovers_hz(qc)
     except ValueError as exc:
-        raise InputError(str(exc)) from None
+        given = ", ".join(f"{flag} {getattr(qc, k):g}" for k, (flag, _, _) in PARAM_FLAGS.items())
+        raise InputError(f"quarter car {given}: {exc}") from None
     if args.json:
         print(json.dumps({f"f{i}_hz": f for i, f in enumerate(found, 1)}))
     else:

@@ -203,6 +203,8 @@ def run_plot(args: argparse.Namespace) -> int:
     road = load_road(args.road)
     band = _band(args)
     path = Path(args.output)
+    if path.suffix.lower() != ".png":
+        raise InputError(f"{path}: roads plot writes PNG; name the file with a .png suffix")
     if not path.parent.is_dir():
         raise InputError(f"{path}: output directory {path.parent} does not exist")
     write_bytes(path, plot_png(road, band))
@@ -241,8 +243,10 @@ def plot_png(road, band: tuple[float, float]) -> bytes:
         phi, G = road.psd(y)
         keep = (phi >= band[0] / 2) & (phi <= min(2 * band[1], phi[-1]))
         where = f"y = {y:+g} m" if y else "y = 0"
-        ax_psd.loglog(phi[keep], G[keep], lw=0.8, label=f"{label} track ({where})")
-        shown.append(G[keep][G[keep] > 0])
+        positive = keep & (G > 0)  # a flat road has none: nothing to draw on a log axis
+        if positive.any():
+            ax_psd.loglog(phi[positive], G[positive], lw=0.8, label=f"{label} track ({where})")
+            shown.append(G[positive])
     line = np.geomspace(*band, 50)
     try:
         A_fit, n_fit = road.fit_psd(0.0, band)
@@ -257,10 +261,14 @@ def plot_png(road, band: tuple[float, float]) -> bytes:
     values = np.concatenate(shown) if shown else np.array([])
     if values.size:
         ax_psd.set_ylim(max(values.min(), values.max() * 1e-9) / 3, values.max() * 3)
+    else:
+        ax_psd.set_xscale("log")
+        ax_psd.text(0.5, 0.5, "flat: the PSD is zero", ha="center", transform=ax_psd.transAxes)
     ax_psd.set_xlabel("spatial frequency φ (cycles/m)")
     ax_psd.set_ylabel("one-sided PSD G (m³)")
     ax_psd.set_title("track PSDs (Welch), scored section")
-    ax_psd.legend(fontsize=7, loc="lower left")
+    if ax_psd.get_legend_handles_labels()[0]:
+        ax_psd.legend(fontsize=7, loc="lower left")
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     return buf.getvalue()
