@@ -169,10 +169,10 @@ DISCUSSION = """## Where and why we differ
 - **Roads.** Gerotek's measured profiles are not public. Ours have Table 2.3's roughness
   statistics (fitted over 0.1–10 cycles/m, generated over 0.1–20) and features whose sizes we
   chose (see `roads/*.toml`), so they are statistically like the test roads, not the same
-  roads. With n = 2.9 the fatigue
-  road's A puts far more power into the 0.1–1 cycles/m band than the thesis's responses
-  suggest (its 60 km/h a_peak and σ_Fz are several times the thesis's); if Table 2.3's A were
-  per rad/m rather than cycles/m the road would be 5× smoother in amplitude.
+  roads. With n = 2.9 the fatigue road's A puts far more power into the 0.1–1 cycles/m band
+  than the thesis's responses suggest (its 60 km/h a_peak and σ_Fz are several times the
+  thesis's); if Table 2.3's A were per rad/m rather than cycles/m the road would be 5×
+  smoother in amplitude.
 - **Control.** Our controllers run at 1 kHz with ideal sensing (accelerations one step old) and
   the STFT on 100 Hz samples; the thesis's Simulink ran continuous laws.
 """

@@ -45,6 +45,14 @@ _QC_CROSS = Param(
     "SH/UNS crossovers of the IWM quarter car of Table 3.2, for every corner",
 )
 
+#: The STFT estimator's settings (thesis §4.2.2).
+_STFT = {
+    "fs_hz": Param(100.0, "Hz", "sample rate of the sprung accelerometer (eq. 4.14)"),
+    "window_s": Param(2.0, "s", "Hamming window length (bin 1/window_s)"),
+    "zero_pad": Param(1, "-", "FFT length as a multiple of the window"),
+    "interpolate": Param(False, "-", "parabolic peak interpolation"),
+}
+
 LAWS: dict[str, LawSpec] = {
     s.name: s
     for s in (
@@ -92,13 +100,7 @@ LAWS: dict[str, LawSpec] = {
             "mixed",
             "mixed SH/UNS by an STFT frequency estimate (eq. 4.17)",
             ("zs_dot", "zs_ddot", "zu_dot"),
-            {
-                "crossovers_hz": _CROSS,
-                "fs_hz": Param(100.0, "Hz", "sample rate of the sprung accelerometer (eq. 4.14)"),
-                "window_s": Param(2.0, "s", "Hamming window length (bin 1/window_s)"),
-                "zero_pad": Param(1, "-", "FFT length as a multiple of the window"),
-                "interpolate": Param(False, "-", "parabolic peak interpolation"),
-            },
+            {"crossovers_hz": _CROSS, **_STFT},
         ),
         LawSpec(
             "frs-qc",
@@ -122,13 +124,7 @@ LAWS: dict[str, LawSpec] = {
             "mixed",
             "STFT with the IWM quarter car's three crossovers on every corner (as the thesis)",
             ("zs_dot", "zs_ddot", "zu_dot"),
-            {
-                "crossovers_hz": _QC_CROSS,
-                "fs_hz": Param(100.0, "Hz", "sample rate of the sprung accelerometer (eq. 4.14)"),
-                "window_s": Param(2.0, "s", "Hamming window length (bin 1/window_s)"),
-                "zero_pad": Param(1, "-", "FFT length as a multiple of the window"),
-                "interpolate": Param(False, "-", "parabolic peak interpolation"),
-            },
+            {"crossovers_hz": _QC_CROSS, **_STFT},
         ),
         LawSpec(
             "sa-sh-2state",
