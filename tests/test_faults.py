@@ -219,17 +219,22 @@ def test_sigint_to_a_parallel_compare(tmp_path, short_road):
         "--speeds",
         "10",
         "--controllers",
-        "passive",
-        "sh",
-        "uns",
+        *("passive", "sh", "uns", "gh", "hybrid", "lqr", "frs", "stft"),
         "--out",
         str(out),
         "--jobs",
         "2",
         "--no-rrd",
     ]
+    # eight controllers make the flat road's batch about 15 s of work on this machine (three
+    # took 8 s, close enough to a fixed wait to race); the interrupt comes 2 s after the
+    # output directory appears, i.e. once the inputs are validated and the workers start
     proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
-    time.sleep(6.0)  # workers started and stepping (each batch takes ~15 s at 10 km/h)
+    deadline = time.monotonic() + 60
+    while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(2.0)
+    assert proc.poll() is None, "the comparison ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err
