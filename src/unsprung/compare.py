@@ -31,7 +31,7 @@ from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_text
 from unsprung.plant import check_road_fits
 from unsprung.simulate import Case, SimConfig, check_speed, simulate_cases
-from unsprung.vehicle import CORNERS, build_car, car_spec
+from unsprung.vehicle import CORNERS, build_car
 
 DEFAULT_ROADS = (
     "gerotek_parallel_corrugations",
@@ -109,9 +109,9 @@ def validate(settings: CompareSettings) -> list:
             get_law(c)
     if len(set(names)) != len(names):
         raise InputError(f"a controller is listed twice: {', '.join(names)}")
-    car_spec(settings.vehicle)  # a named variant, or a model file that has every part
-    roads = [load_road(name) for name in settings.roads]
+    # a named variant, or a model file that has every part
     _, info = build_car(None, settings.vehicle)
+    roads = [load_road(name) for name in settings.roads]
     for road in roads:
         check_road_fits(road, info)  # wide enough, and a run-up before the scored section
     return roads

@@ -38,6 +38,11 @@ OFF_ROAD_MARGIN_M = 0.05
 LATERAL_ROOM_M = OFF_ROAD_MARGIN_M + 0.15
 
 
+def first_front_axle_x(road, info: CarInfo) -> float:
+    """The least x (m) the car's front axle can start at: rear axle on the road's grid."""
+    return float(road.x[0]) + REAR_AXLE_MIN_X_M + info.wheelbase
+
+
 def check_road_fits(road, info: CarInfo) -> None:
     """Refuse a road the car cannot drive as the plant places it.
 
@@ -56,7 +61,7 @@ def check_road_fits(road, info: CarInfo) -> None:
             f"road {where}: width_m {width:g} m is too narrow for the car: its wheel tracks"
             f" need {need:g} m ({LATERAL_ROOM_M:g} m beyond each)"
         )
-    x_front = float(road.x[0]) + REAR_AXLE_MIN_X_M + info.wheelbase
+    x_front = first_front_axle_x(road, info)
     if road.scored_start_m < x_front:
         raise InputError(
             f"road {where}: the scored section starts at {road.scored_start_m:g} m, before"
@@ -222,8 +227,8 @@ class FullCarPlant:
         start = np.array([r.scored_start_m for r in self.roads])
         end = np.array([r.scored_end_m for r in self.roads])
         lead = np.maximum(5.0, self.cfg.settle_s * v)
-        x0 = np.array([float(r.x[0]) for r in self.roads])
-        x_front = np.maximum(start - lead, x0 + REAR_AXLE_MIN_X_M + info.wheelbase)
+        earliest = np.array([first_front_axle_x(r, info) for r in self.roads])
+        x_front = np.maximum(start - lead, earliest)
         x_cog = x_front - info.front_axle_x
         self.batch.reset()
         self.qpos[:, 0] = x_cog
