@@ -261,10 +261,10 @@ class FRSPrinted(MixedSkyhookUNS):
             raise ValueError(
                 f"frs-printed: eq. 4.16 needs three crossovers, got {self.crossovers[0].tolist()}"
             )
+        self._omega = 2 * np.pi * self.crossovers  # Hz → rad/s, (n_corner, 3)
 
     def select_skyhook(self, s):
-        omega = 2 * np.pi * np.asarray(self.crossovers, dtype=float)  # Hz → rad/s
-        faster = [laws.faster_than(s.zs_dot, s.zs_ddot, omega[..., i]) for i in range(3)]
+        faster = [laws.faster_than(s.zs_dot, s.zs_ddot, self._omega[:, i]) for i in range(3)]
         return faster[0] | (~faster[1] & faster[2])
 
 
