@@ -19,11 +19,11 @@ import numpy as np
 import scipy.fft
 
 
-def fft_ratio(x: np.ndarray, y: np.ndarray, dt: float, axis: int = 0):
-    """``(f, X, Y)``: frequencies (Hz) and DFTs of input ``x`` and outputs ``y`` along ``axis``."""
+def fft_ratio(x: np.ndarray, y: np.ndarray, dt: float):
+    """``(f, X, Y)``: frequencies (Hz) and DFTs of input ``x`` and outputs ``y`` along axis 0."""
     n = x.shape[0]
     f = scipy.fft.rfftfreq(n, dt)
-    return f, scipy.fft.rfft(x, axis=0), scipy.fft.rfft(y, axis=axis)
+    return f, scipy.fft.rfft(x, axis=0), scipy.fft.rfft(y, axis=0)
 
 
 def band_average(

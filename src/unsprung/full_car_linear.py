@@ -44,11 +44,6 @@ class FullCarLinear:
         a = np.block([[np.zeros((N_DOF, N_DOF)), np.eye(N_DOF)], [-minv @ self.k, -minv @ self.c]])
         return a, minv
 
-    def eigenfrequencies_hz(self) -> np.ndarray:
-        """Undamped natural frequencies, Hz, ascending."""
-        w2 = np.linalg.eigvals(np.linalg.solve(self.m, self.k)).real
-        return np.sort(np.sqrt(np.abs(w2))) / (2 * np.pi)
-
     def response(self, f_hz: np.ndarray, road_phasors: np.ndarray) -> np.ndarray:
         """Complex ``q(f)`` (n_f, 7) for corner road inputs ``z_r = phasor·e^{jωt}``.
 
@@ -121,11 +116,10 @@ def simulate_uns(
     resolves the wheel-hop mode (11 Hz) and the road's content.
     """
     a, minv = lin.state_matrices()
-    # UNS is linear velocity feedback: fold it into the damping matrix
-    feedback = np.zeros((N_DOF, N_DOF))
-    for i in range(4):
-        feedback[:, 3 + i] += -c_a * lin.b_f[:, i]  # B_f F_c with F_c = −c_a ż_u,i
-    c_cl = lin.c - feedback
+    # UNS is linear velocity feedback: B_f F_c with F_c = −c_a ż_u folds into the damping
+    # matrix at the four hub velocities (DOFs 3..6)
+    c_cl = lin.c.copy()
+    c_cl[:, 3:] += c_a * lin.b_f
     a[N_DOF:, N_DOF:] = -minv @ c_cl
     b_r = minv @ lin.b_r
     b_v = minv @ lin.b_v

@@ -18,7 +18,7 @@ from unsprung.errors import InputError
 from unsprung.frf import band_average, fft_ratio, log_grid
 from unsprung.qc_inputs import RoadInput, chirp
 from unsprung.qc_rig import Variant, simulate_quarter_car
-from unsprung.quarter_car import IWM, QuarterCar, check_stable, frequency_response
+from unsprung.quarter_car import IWM, QuarterCar, frequency_response
 
 RESPONSES = ("sprung_acc", "sprung_disp", "unsprung_acc", "tyre_defl")
 LINEAR_LAWS = ("passive", "sh", "gh", "hybrid", "uns")
@@ -32,8 +32,7 @@ def default_grid() -> np.ndarray:
 def lqr_response(qc: QuarterCar, f_hz: np.ndarray, **params) -> dict[str, np.ndarray]:
     """Exact responses of the LQR closed loop to road displacement (``ż_r = s z_r``)."""
     design = build_controller("lqr", [qc], **params).designs[0]
-    a_cl = design.closed_loop()
-    check_stable(a_cl, "LQR closed loop")
+    a_cl = design.closed_loop()  # design_lqr has checked it is stable
     s = 2j * np.pi * np.asarray(f_hz, dtype=float)
     x = np.linalg.solve(s[:, None, None] * np.eye(4) - a_cl, (design.e * s[:, None])[..., None])
     x = x[..., 0]  # (n_f, 4) per unit road displacement
@@ -82,17 +81,9 @@ def rig_responses(
     road = road or chirp()
     f_hz = default_grid() if f_hz is None else f_hz
     trace, _ = simulate_quarter_car(variants, road, qc)
-    z_r_end = 0.5 * (road.z_r + np.append(road.z_r[1:], 0.0))
-    outputs = {
-        "sprung_acc": trace.zs_ddot,
-        "sprung_disp": trace.z_s,
-        "unsprung_acc": trace.zu_ddot,
-        "tyre_defl": trace.z_u - z_r_end[:, None],
-    }
-    f, x_spec, _ = fft_ratio(road.z_r, road.z_r, road.dt)
-    gains = {}
-    for key, y in outputs.items():
-        _, _, y_spec = fft_ratio(road.z_r, y, road.dt)
-        gains[key] = band_average(f, x_spec, y_spec, f_hz)
-    responses = [{k: gains[k][:, i] for k in RESPONSES} for i in range(len(variants))]
+    # (n_steps, n_sim, 4): the outputs in the order of RESPONSES, transformed in one go
+    y = np.stack([trace.zs_ddot, trace.z_s, trace.zu_ddot, trace.tyre_defl], axis=-1)
+    f, x_spec, y_spec = fft_ratio(road.z_r, y, road.dt)
+    gains = band_average(f, x_spec, y_spec, f_hz)  # (n_band, n_sim, 4)
+    responses = [{k: gains[:, i, j] for j, k in enumerate(RESPONSES)} for i in range(len(variants))]
     return f_hz, responses, trace

@@ -50,10 +50,6 @@ class RoadInput:
     def n_steps(self) -> int:
         return self.z_r.size
 
-    @property
-    def duration_s(self) -> float:
-        return self.n_steps * self.dt
-
 
 def _midpoints(duration_s: float, dt: float) -> np.ndarray:
     return (np.arange(int(round(duration_s / dt))) + 0.5) * dt

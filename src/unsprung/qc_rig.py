@@ -35,10 +35,8 @@ from unsprung.control.state import CornerState
 from unsprung.errors import SimulationError
 from unsprung.loop import assign, run_closed_loop
 from unsprung.qc_inputs import RoadInput
-from unsprung.quarter_car import IWM, QuarterCar, check_stable, linear_gains, state_space
+from unsprung.quarter_car import IWM, QuarterCar, closed_loop, linear_gains
 from unsprung.resources import models_dir
-
-GRAVITY = 9.81
 
 
 def rig_model(qc: QuarterCar = IWM, timestep: float | None = None) -> mujoco.MjModel:
@@ -87,6 +85,8 @@ class QCTrace:
     zu_ddot: np.ndarray
     f_c: np.ndarray
     f_z: np.ndarray
+    tyre_defl: np.ndarray  # z_u − z_r at the step's end, m
+    static_tyre_load: float  # (m_s + m_u) g of the rig, N
     mode: np.ndarray
     f_est: np.ndarray
 
@@ -171,7 +171,7 @@ class QuarterCarRig:
         """The named signals of the run (z_s = z_u + stroke; F_z from the tyre spring)."""
         it, isu = self._i_tyre, self._i_susp
         z_u = self._qpos[..., it]
-        p = self.params
+        tyre_defl = z_u - self._z_r_end[:, None]
         return QCTrace(
             t=(np.arange(self.road.n_steps) + 1) * self.road.dt,
             z_r=np.broadcast_to(self.road.z_r[:, None], z_u.shape),
@@ -182,7 +182,9 @@ class QuarterCarRig:
             zs_ddot=self._qacc[..., it] + self._qacc[..., isu],
             zu_ddot=self._qacc[..., it],
             f_c=self._f_c,
-            f_z=self.static_tyre_load - p.k_t * (z_u - self._z_r_end[:, None]),
+            f_z=self.static_tyre_load - self.params.k_t * tyre_defl,
+            tyre_defl=tyre_defl,
+            static_tyre_load=self.static_tyre_load,
             mode=self._mode,
             f_est=self._f_est,
         )
@@ -204,10 +206,10 @@ class QuarterCarRig:
 def check_linear_stability(controller: Controller, qc: QuarterCar) -> None:
     """For a linear law, refuse a closed loop that is unstable (with the eigenvalue)."""
     try:
-        g_s, g_u = linear_gains(controller.name, qc.c_a, controller.params.get("alpha", 0.5))
+        linear_gains(controller.name, qc.c_a)
     except ValueError:
-        return
-    check_stable(state_space(qc, g_s, g_u)[0], f"quarter car with {controller.name}")
+        return  # not a linear law: no closed form to check
+    closed_loop(qc, controller.name, controller.params.get("alpha", 0.5))
 
 
 Variant = str | tuple[str, dict]
@@ -225,21 +227,19 @@ def simulate_quarter_car(
     starts every car off equilibrium (stroke m, ż_s m/s, tyre deflection m, ż_u m/s).
     Returns the trace (column ``i`` is variant ``i``) and the controllers.
     """
-    model = rig_model(qc, timestep=road.dt)
-    params = rig_parameters(model, qc.c_a)
+    rig = QuarterCarRig(rig_model(qc, timestep=road.dt), road, len(variants), qc.c_a)
     controllers = []
     for v in variants:
         name, overrides = (v, {}) if isinstance(v, str) else v
-        controllers.append(build_controller(name, [params], **overrides))
+        controllers.append(build_controller(name, [rig.params], **overrides))
     for c in controllers:
-        check_linear_stability(c, params)
-    rig = QuarterCarRig(model, road, len(controllers), qc.c_a)
+        check_linear_stability(c, rig.params)
     if x0 is not None:
         rig.set_initial_state(x0)
     return rig.run(assign(controllers)), controllers
 
 
-def qc_kpis(trace: QCTrace, road: RoadInput, static_load: float, weighting="zuo-nayfeh"):
+def qc_kpis(trace: QCTrace, road: RoadInput, weighting="zuo-nayfeh"):
     """Table 5.1/5.2 KPIs per simulation: a_peak, VDV_v, VDV_ms, msdv, σ_Fz, e_c.
 
     ``sigma_fz`` is eq. 2.16 (dimensionless); ``sigma_fz_n`` the standard deviation of the
@@ -251,7 +251,7 @@ def qc_kpis(trace: QCTrace, road: RoadInput, static_load: float, weighting="zuo-
     for i in range(trace.z_s.shape[1]):
         row = kpi.ride_comfort(trace.zs_ddot[sl, i], fs, weighting)
         f_z = trace.f_z[sl, i]
-        row["sigma_fz"] = kpi.sigma_fz(f_z, static_load).mean
+        row["sigma_fz"] = kpi.sigma_fz(f_z, trace.static_tyre_load).mean
         row["sigma_fz_n"] = float(np.std(f_z))
         row["e_c"] = kpi.control_effort(trace.f_c[sl, i]).mean
         out.append(row)

@@ -32,13 +32,14 @@ from pathlib import Path
 import numpy as np
 
 from unsprung import qc_inputs
+from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_bytes, write_text
 from unsprung.kpi import performance_index
 from unsprung.qc_frf import RESPONSES, analytic_response, default_grid, rig_responses
 from unsprung.qc_rig import qc_kpis, simulate_quarter_car
 from unsprung.quarter_car import CONVENTIONAL, IWM, crossovers_hz, resonances_hz
 from unsprung.tables import markdown_table
-from unsprung.thesis_data import QUARTER_CAR
+from unsprung.thesis_data import QUARTER_CAR, ROW_CONTROLLER, ROWS
 
 BAND_COMFORT = (1.0, 20.0)
 BAND_ROAD_HOLDING = (1.0, 30.0)
@@ -120,13 +121,8 @@ PLANES = {
     "plane_5_3_frs": "fig_5_2_frs",
     "plane_5_5_stft": "fig_5_4_stft",
 }
-TIME_ROWS = [
-    Variant("FRS", "frs"),
-    Variant("STFT", "stft"),
-    Variant("SH", "sh"),
-    Variant("UNS", "uns"),
-    Variant("Nominal", "passive"),
-]
+#: The rows of Tables 5.1/5.2, labelled as the thesis prints them.
+TIME_ROWS = [Variant(row, ROW_CONTROLLER[row]) for row in ROWS]
 TIME_KEYS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz_n", "e_c")
 #: Thesis Tables 5.1 and 5.2 (σ_Fz printed in N), rows FRS, STFT, SH, UNS, Nominal.
 THESIS_TABLES = QUARTER_CAR
@@ -282,10 +278,9 @@ def ordering_agreement(ours: dict, theirs: dict) -> tuple[int, int]:
 
 def time_domain_table(key: str) -> tuple[dict, np.ndarray, np.ndarray]:
     """One of Tables 5.1 (``bump``) / 5.2 (``random``): rows, time, the STFT's estimate."""
-    make = {"bump": qc_inputs.bump, "random": qc_inputs.random_road}[key]
-    road = make()
+    road = qc_inputs.INPUTS[key]()
     trace, _ = simulate_quarter_car([v.spec for v in TIME_ROWS], road)
-    rows = qc_kpis(trace, road, (IWM.m_s + IWM.m_u) * 9.81)
+    rows = qc_kpis(trace, road)
     table = {
         v.label: tuple(None if (k == "e_c" and v.name == "passive") else r[k] for k in TIME_KEYS)
         for v, r in zip(TIME_ROWS, rows, strict=True)
@@ -305,26 +300,24 @@ def _simulations(variants: list[Variant], jobs: int, progress) -> tuple[dict, di
     Returns the rig responses by variant, the time-domain tables by key, and the STFT's
     estimate over the bump ``(t, f_est)``.
     """
-    specs = [v.spec for v in variants]
-    chunks = [specs[i::jobs] for i in range(jobs)] if jobs > 1 else [specs]
+    chunks = [variants[i::jobs] for i in range(jobs)] if jobs > 1 else [variants]
     progress(
         f"qc study: chirp 0.1–30 Hz over 100 s, {len(variants)} controllers on the MuJoCo"
         f" rig; bump and random road, {len(TIME_ROWS)} controllers; {jobs} process(es)"
     )
     if jobs == 1:
-        chirp = [chirp_responses(specs)]
+        chirp = [chirp_responses([v.spec for v in variants])]
         timed = {k: time_domain_table(k) for k in ("random", "bump")}
     else:
         ctx = multiprocessing.get_context("spawn")
         with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
-            chirp_f = [pool.submit(chirp_responses, c) for c in chunks]
+            chirp_f = [pool.submit(chirp_responses, [v.spec for v in c]) for c in chunks]
             timed_f = {k: pool.submit(time_domain_table, k) for k in ("random", "bump")}
             chirp = [f.result() for f in chirp_f]
             timed = {k: f.result() for k, f in timed_f.items()}
     rig = {}
-    for chunk_specs, responses in zip(chunks, chirp, strict=True):
-        for spec, resp in zip(chunk_specs, responses, strict=True):
-            rig[next(v for v in variants if v.spec == spec)] = resp
+    for chunk, responses in zip(chunks, chirp, strict=True):
+        rig.update(zip(chunk, responses, strict=True))
     tables = {k: timed[k][0] for k in ("bump", "random")}
     return rig, tables, timed["bump"][1:]
 
@@ -354,7 +347,7 @@ def run_study(out: str | Path, progress=print, jobs: int | None = None) -> dict:
     for v in variants:
         try:
             analytic[v] = analytic_response(v.name, f_hz, IWM, **dict(v.params))
-        except Exception:  # switching laws have no analytic form
+        except InputError:  # switching laws have no analytic form
             analytic[v] = None
     crossovers = crossovers_hz(IWM)
     conv = analytic_response("passive", f_hz, CONVENTIONAL)
@@ -370,17 +363,17 @@ def run_study(out: str | Path, progress=print, jobs: int | None = None) -> dict:
             ),
         )
     )
-    frf_rows = list(_frf_rows(f_hz, [("conventional passive, analytic", conv)]))
     for stem, (title, group) in GROUPS.items():
         curves = [(v.label, rig[v]) for v in group]
         analytic_curves = [(v.label, analytic[v]) for v in group]
         figures.append(
             (out / f"{stem}.png", plot_four_panel, (title, f_hz, curves, analytic_curves))
         )
+    labelled = [("conventional passive, analytic", conv)]
     for v in variants:
-        frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], rig", rig[v])]))
+        labelled.append((f"{v.label} [{v.name}], rig", rig[v]))
         if analytic[v] is not None:
-            frf_rows += list(_frf_rows(f_hz, [(f"{v.label} [{v.name}], analytic", analytic[v])]))
+            labelled.append((f"{v.label} [{v.name}], analytic", analytic[v]))
     sh, uns = Variant("SH", "sh"), Variant("UNS", "uns")
     figures.append(
         (
@@ -395,6 +388,7 @@ def run_study(out: str | Path, progress=print, jobs: int | None = None) -> dict:
             ),
         )
     )
+    frf_rows = _frf_rows(f_hz, labelled)
     write_text(out / "frf.csv", _csv_text(["curve", "f_hz", *RESPONSES], frf_rows))
 
     sweep = passive_sweep(f_hz)

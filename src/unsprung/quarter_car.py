@@ -30,9 +30,6 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 from scipy import optimize
 
-#: Order of the state vector of :func:`state_space`.
-STATES = ("z_s", "z_u", "zs_dot", "zu_dot")
-
 
 @dataclass(frozen=True)
 class QuarterCar:
@@ -167,6 +164,25 @@ class FrequencyResponse:
         }
 
 
+def closed_loop(qc: QuarterCar, law: str, alpha: float = 0.5):
+    """``(a, b, e)`` of :func:`state_space` under a linear law, checked to be stable."""
+    a, b, e = state_space(qc, *linear_gains(law, qc.c_a, alpha))
+    check_stable(a, f"quarter car with law {law!r}")
+    return a, b, e
+
+
+def _states(a, b, e, f_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(f, s, x)``: the state response x(s) = (sI − A)⁻¹ (B + E s) per unit z_r(s).
+
+    ``f_hz`` may have any shape (a 0-d array for a root finder); ``x`` has one more axis.
+    """
+    f = np.asarray(f_hz, dtype=float)
+    s = 2j * np.pi * f
+    lhs = s[..., None, None] * np.eye(4) - a
+    rhs = (b + e * s[..., None])[..., None]
+    return f, s, np.linalg.solve(lhs, rhs)[..., 0]
+
+
 def frequency_response(
     qc: QuarterCar, f_hz: np.ndarray, law: str = "passive", alpha: float = 0.5
 ) -> FrequencyResponse:
@@ -181,26 +197,9 @@ def frequency_response(
     alpha : float
         Hybrid weighting α_hyb (only for ``law="hybrid"``).
     """
-    g_s, g_u = linear_gains(law, qc.c_a, alpha)
-    a, b, e = state_space(qc, g_s, g_u)
-    check_stable(a, f"quarter car with law {law!r}")
-    f = np.asarray(f_hz, dtype=float)
-    s = 2j * np.pi * f
-    # x(s) = (sI − A)⁻¹ (B + E s) z_r(s), solved per frequency
-    lhs = s[:, None, None] * np.eye(4) - a
-    rhs = (b[None, :] + e[None, :] * s[:, None])[..., None]
-    x = np.linalg.solve(lhs, rhs)[..., 0]
-    z_s, z_u = x[:, 0], x[:, 1]
+    f, s, x = _states(*closed_loop(qc, law, alpha), f_hz)
+    z_s, z_u = x[..., 0], x[..., 1]
     return FrequencyResponse(f, s**2 * z_s, z_s, s**2 * z_u, z_u - 1.0)
-
-
-def sprung_acc_response(qc: QuarterCar, f_hz: np.ndarray, g_s: float, g_u: float) -> np.ndarray:
-    """Complex sprung-acceleration response for arbitrary velocity-feedback gains."""
-    a, b, e = state_space(qc, g_s, g_u)
-    s = 2j * np.pi * np.asarray(f_hz, dtype=float)
-    lhs = s[..., None, None] * np.eye(4) - a
-    rhs = (b + e * s[..., None])[..., None]
-    return s**2 * np.linalg.solve(lhs, rhs)[..., 0, 0]
 
 
 def crossovers_hz(
@@ -221,13 +220,13 @@ def crossovers_hz(
         If the responses do not cross in ``f_range_hz``.
     """
 
-    def gap(f):
-        sh = np.abs(sprung_acc_response(qc, f, qc.c_a, 0.0))
-        uns = np.abs(sprung_acc_response(qc, f, 0.0, qc.c_a))
-        return sh - uns
+    sh, uns = closed_loop(qc, "sh"), closed_loop(qc, "uns")
 
-    for law in ("sh", "uns"):
-        check_stable(state_space(qc, *linear_gains(law, qc.c_a))[0], f"quarter car with {law}")
+    def gap(f):
+        f, s, x_sh = _states(*sh, f)
+        x_uns = _states(*uns, f)[2]
+        return np.abs(s**2 * x_sh[..., 0]) - np.abs(s**2 * x_uns[..., 0])
+
     grid = np.geomspace(*f_range_hz, n_grid)
     g = gap(grid)
     idx = np.flatnonzero(np.sign(g[:-1]) != np.sign(g[1:]))

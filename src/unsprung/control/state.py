@@ -36,10 +36,6 @@ class CornerState:
     def zeros(cls, n_sim: int, n_corner: int) -> CornerState:
         return cls(*(np.zeros((n_sim, n_corner)) for _ in SIGNALS))
 
-    @property
-    def shape(self) -> tuple[int, int]:
-        return self.zs_dot.shape
-
     def rows(self, sl: slice) -> CornerState:
         """A view of the simulations ``sl`` (no copy)."""
         return CornerState(*(getattr(self, f.name)[sl] for f in fields(self)))
