@@ -159,6 +159,10 @@ def test_bad_inputs_give_one_line_errors(tmp_path, capsys):
     err = _error(capsys, str(short))
     assert "short.csv" in err and "1.999 s long" in err
 
+    separators = tmp_path / "separators.csv"
+    separators.write_text(",,\n,\n")  # no header: every line blank but for commas
+    assert "no header row" in _error(capsys, str(separators))
+
     text = tmp_path / "text.csv"
     text.write_text("t,a\n0.0,1\n0.001,abc\n")
     assert "line 3" in _error(capsys, str(text))

@@ -1,5 +1,6 @@
 """OpenCRG: a measured Belgian-block scan, a round trip, damaged files, windows."""
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -103,6 +104,13 @@ def test_synthesised_road_round_trips_through_crg(tmp_path):
     rng = np.random.default_rng(2)
     x, y = rng.uniform(0, road.length_m, 500), rng.uniform(-2, 2, 500)
     assert np.max(np.abs(_pycrg_z(path, x, y) - road.height(x, y))) < 1e-6
+    # without the cache, nothing of the road (not even its tyre envelope) goes to disk
+    uncached = load_road(path, use_cache=False)
+    cache_dir = Path(os.environ["UNSPRUNG_CACHE_DIR"])
+    before = sorted(cache_dir.rglob("*")) if cache_dir.exists() else []
+    uncached.envelope(0.31)
+    after = sorted(cache_dir.rglob("*")) if cache_dir.exists() else []
+    assert uncached.key is None and after == before
 
 
 def test_damaged_crg_is_rejected_naming_the_file(data, capsys):

@@ -70,7 +70,8 @@ def _parse_rows(path: Path, text: str) -> tuple[list[str], list[tuple[int, list[
             rows.append((reader.line_num, row))
     except csv.Error as exc:
         raise InputError(f"{path}: line {reader.line_num}: malformed CSV: {exc}") from None
-    assert header is not None
+    if header is None:  # every line blank or only separators
+        raise InputError(f"{path}: no header row (every line is blank)")
     for line, row in rows:
         if len(row) > len(header) and any(c.strip() for c in row[len(header) :]):
             raise InputError(

@@ -224,8 +224,9 @@ def _file_sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _road_from_crg_meta(spec: RoadSpec, surf: CrgSurface) -> Road:
-    """A road written by :func:`write_crg`, restored with its own layout."""
+def _road_from_crg_meta(spec: RoadSpec, surf: CrgSurface, use_cache: bool) -> Road:
+    """A road written by :func:`write_crg`, restored with its own layout (``use_cache``:
+    its tyre envelopes may be cached, under the file's digest)."""
     meta = surf.meta
     x = np.arange(surf.u.size) * surf.du
     return Road(
@@ -243,7 +244,7 @@ def _road_from_crg_meta(spec: RoadSpec, surf: CrgSurface) -> Road:
         iso8608_class=meta.get("iso8608_class"),
         features=meta.get("features") or [],
         source=surf.path,
-        key=cache.digest("crg-file", _file_sha256(surf.path)),
+        key=cache.digest("crg-file", _file_sha256(surf.path)) if use_cache else None,
     )
 
 
@@ -256,7 +257,7 @@ def build_road(spec: RoadSpec, *, use_cache: bool = True) -> Road:
         where = str(spec.source) if spec.source and spec.source != c.path else None
         surf = read_crg(c.path, c.u_window_m, c.v_window_m, spec.dx_m, spec.dy_m, where)
         if surf.meta is not None and spec.source == c.path:
-            return _road_from_crg_meta(spec, surf)
+            return _road_from_crg_meta(spec, surf, use_cache)
         normalised["crg"]["path"] = _file_sha256(c.path)
         length, width, dx, dy = surf.u[-1] - surf.u[0], surf.v[-1] - surf.v[0], surf.du, surf.dv
     else:
