@@ -58,12 +58,18 @@ def ensure_dir(path: str | os.PathLike) -> Path:
     path = Path(path)
     try:
         path.mkdir(parents=True, exist_ok=True)
-    except (FileExistsError, NotADirectoryError) as exc:
-        raise InputError(f"{path}: cannot create the output directory: {exc.strerror}") from None
     except OSError as exc:
         raise InputError(f"{path}: cannot create the output directory: {exc.strerror}") from None
     if not path.is_dir():
         raise InputError(f"{path}: output path exists and is not a directory")
+    return path
+
+
+def require_parent_dir(path: str | os.PathLike) -> Path:
+    """``path``, if the directory it is to be written in exists; else :class:`InputError`."""
+    path = Path(path)
+    if not path.parent.is_dir():
+        raise InputError(f"{path}: output directory {path.parent} does not exist")
     return path
 
 

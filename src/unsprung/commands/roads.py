@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from unsprung.errors import InputError
-from unsprung.fileio import write_bytes
+from unsprung.fileio import require_parent_dir, write_bytes
 from unsprung.road import EXPORT_FORMATS, FIT_BAND_CPM, list_roads, load_road, model_coherence
 from unsprung.road.surface import COHERENCE_BANDS_CPM, TRACK_WIDTH_M, TRACKS_Y_M
 from unsprung.tables import format_table
@@ -98,10 +98,6 @@ def run_list(args: argparse.Namespace) -> int:
         length = "from CRG" if r.length_m is None else f"{r.length_m:g} m"
         print(f"{r.name:<{width}}  {length:>8}  {r.description}")
     return 0
-
-
-def _fmt(value, spec: str) -> str:
-    return "—" if value is None else format(value, spec)
 
 
 def _feature_line(f: dict) -> str:
@@ -205,8 +201,7 @@ def run_plot(args: argparse.Namespace) -> int:
     path = Path(args.output)
     if path.suffix.lower() != ".png":
         raise InputError(f"{path}: roads plot writes PNG; name the file with a .png suffix")
-    if not path.parent.is_dir():
-        raise InputError(f"{path}: output directory {path.parent} does not exist")
+    require_parent_dir(path)
     write_bytes(path, plot_png(road, band))
     print(f"wrote {path}")
     return 0

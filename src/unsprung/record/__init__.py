@@ -35,8 +35,7 @@ import numpy as np
 import rerun as rr
 from rerun.error_utils import catch_and_log_exceptions
 
-from unsprung.errors import InputError
-from unsprung.fileio import atomic_write
+from unsprung.fileio import require_parent_dir, write_bytes
 from unsprung.record import scene, signals
 from unsprung.record.columns import TIMELINE
 from unsprung.record.layout import recording_blueprint
@@ -68,8 +67,7 @@ def recording_id(run) -> str:
 
 
 def _check_args(path: Path, max_road_faces: int) -> None:
-    if not path.parent.is_dir():
-        raise InputError(f"{path}: output directory {path.parent} does not exist")
+    require_parent_dir(path)
     if isinstance(max_road_faces, bool) or not isinstance(max_road_faces, int | np.integer):
         raise ValueError(f"max_road_faces must be an integer, got {max_road_faces!r}")
     if max_road_faces < 2:
@@ -138,6 +136,5 @@ def write_recording(
     data = stream.read()
     if not data or not data.startswith(RRD_MAGIC):
         raise RuntimeError(f"rerun produced no recording for {path}")
-    with atomic_write(path, "wb") as fh:
-        fh.write(data)
+    write_bytes(path, data)
     return path

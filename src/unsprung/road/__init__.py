@@ -24,6 +24,7 @@ from unsprung.road.build import (
 )
 from unsprung.road.crg import read_crg, write_crg
 from unsprung.road.envelope import envelope
+from unsprung.road.mesh import EXPORT_FORMATS
 from unsprung.road.spec import (
     ISO8608_G0_M3,
     ISO8608_PHI0_CPM,
@@ -34,7 +35,7 @@ from unsprung.road.spec import (
     read_spec,
 )
 from unsprung.road.spectrum import FIT_BAND_CPM, fit_power_law, track_psd
-from unsprung.road.surface import EXPORT_FORMATS, TRACK_WIDTH_M, Road
+from unsprung.road.surface import TRACK_WIDTH_M, Road
 from unsprung.road.synth import model_coherence, power_law_psd, synthesise
 
 __all__ = [

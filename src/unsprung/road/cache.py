@@ -48,9 +48,8 @@ def _array_digest(a: np.ndarray) -> str:
 
 def load(key: str, shape: tuple[int, ...]) -> np.ndarray | None:
     """The cached array ``key`` if present, intact and of ``shape``; else ``None``."""
-    path = cache_dir() / f"{key}.npz"
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with np.load(path_of(key), allow_pickle=False) as data:
             array = data["array"]
             stored = str(data["sha256"])
     except Exception:  # missing, truncated, not a zip, wrong members: regenerate
@@ -66,8 +65,8 @@ def store(key: str, array: np.ndarray) -> bool:
     """Write ``array`` under ``key`` atomically; returns whether it was written."""
     array = np.ascontiguousarray(array, dtype=np.float64)
     try:
-        directory = ensure_dir(cache_dir())
-        with atomic_write(directory / f"{key}.npz", "wb") as fh:
+        ensure_dir(cache_dir())
+        with atomic_write(path_of(key), "wb") as fh:
             np.savez(fh, array=array, sha256=np.array(_array_digest(array)))
     except (OSError, InputError):
         return False

@@ -12,9 +12,10 @@ from pathlib import Path
 import numpy as np
 
 from unsprung.errors import InputError
-from unsprung.fileio import atomic_write, write_bytes
+from unsprung.fileio import atomic_write, require_parent_dir, write_bytes
 
 MESH_FORMATS = ("stl", "obj", "ply", "glb")
+EXPORT_FORMATS = ("csv", "npz", *MESH_FORMATS, "crg")
 
 
 def _strided(n: int, step: int) -> np.ndarray:
@@ -77,8 +78,7 @@ def write_mesh(road, path: Path, fmt: str, max_faces: int) -> None:
 
 def export_road(road, path, fmt: str | None = None, max_faces: int = 400_000) -> Path:
     """Write ``road`` to ``path`` in ``fmt`` (default: the suffix); returns the path."""
-    from unsprung.road.crg import write_crg
-    from unsprung.road.surface import EXPORT_FORMATS
+    from unsprung.road.crg import write_crg  # crg builds Roads: imported late, no cycle
 
     path = Path(path)
     fmt = (fmt or path.suffix.lstrip(".")).lower()
@@ -86,8 +86,7 @@ def export_road(road, path, fmt: str | None = None, max_faces: int = 400_000) ->
         raise InputError(
             f"{path}: unknown export format {fmt!r}; expected one of {', '.join(EXPORT_FORMATS)}"
         )
-    if not path.parent.is_dir():
-        raise InputError(f"{path}: output directory {path.parent} does not exist")
+    require_parent_dir(path)
     if fmt == "csv":
         write_csv(road, path)
     elif fmt == "npz":

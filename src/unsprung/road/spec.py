@@ -467,11 +467,6 @@ def _multiple_of(t: _Table, key: str, value: float, step: float, step_key: str) 
         raise t.fail(key, f"must be a multiple of {step_key} ({step:g} m), got {value:g}")
 
 
-def read_text(path: Path) -> str:
-    """The UTF-8 text of a road file, or :class:`InputError` naming the file."""
-    return fileio.read_text(path, "road file")
-
-
 def parse_spec(data: dict, path: Path | str = "<road>", toml_path: Path | None = None) -> RoadSpec:
     """Validate a parsed road table (as :func:`tomllib.loads` returns it).
 
@@ -564,7 +559,7 @@ def read_spec(path: str | Path) -> RoadSpec:
         type, out of range or unknown; the message names the file, the field and the value.
     """
     path = Path(path)
-    text = read_text(path)
+    text = fileio.read_text(path, "road file")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

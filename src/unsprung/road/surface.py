@@ -30,7 +30,6 @@ TRACKS_Y_M = {"left": 0.8, "center": 0.0, "right": -0.8}
 TRACK_WIDTH_M = 1.6
 #: Bands (cycles/m) in which ``roads show`` reports the left/right coherence.
 COHERENCE_BANDS_CPM = (0.1, 0.3, 1.0, 3.0, 10.0)
-EXPORT_FORMATS = ("csv", "npz", "stl", "obj", "ply", "glb", "crg")
 
 
 class Road:
@@ -105,6 +104,7 @@ class Road:
         self.key = key
         self.from_cache = from_cache
         self._envelopes: dict[tuple[float, float], np.ndarray] = {}
+        self._meshes: dict[int, object] = {}  # trimesh.Trimesh by max_faces
 
     def __repr__(self) -> str:
         return (
@@ -341,10 +341,9 @@ class Road:
         """
         from unsprung.road.mesh import road_mesh
 
-        meshes = self.__dict__.setdefault("_meshes", {})
-        if max_faces not in meshes:
-            meshes[max_faces] = road_mesh(self, max_faces)
-        return meshes[max_faces]
+        if max_faces not in self._meshes:
+            self._meshes[max_faces] = road_mesh(self, max_faces)
+        return self._meshes[max_faces]
 
     def export(self, path, format: str | None = None, max_faces: int = 400_000) -> Path:
         """Write the road to ``path`` atomically; the format defaults to the file suffix.
