@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
-M_S, M_U, K_S, C_S, K_T = 480.0, 100.0, 30e3, 1200.0, 300e3
+from unsprung.quarter_car import QuarterCar, state_space
 
 
 def road_profile(x: np.ndarray, g0: float, seed: int) -> np.ndarray:
@@ -35,16 +35,9 @@ def main() -> None:
     fs, duration, speed = 1000.0, 20.0, 60 / 3.6
     t = np.arange(int(duration * fs)) / fs
     z_r = road_profile(speed * t, 256e-6, seed=8608)
-    # state x = [z_s, z_u, ż_s, ż_u], input z_r; output z̈_s
-    a = np.array(
-        [
-            [0, 0, 1, 0],
-            [0, 0, 0, 1],
-            [-K_S / M_S, K_S / M_S, -C_S / M_S, C_S / M_S],
-            [K_S / M_U, -(K_S + K_T) / M_U, C_S / M_U, -C_S / M_U],
-        ]
-    )
-    b = np.array([[0], [0], [0], [K_T / M_U]])
+    # state x = [z_s, z_u, ż_s, ż_u], input z_r (no tyre damping: no ż_r term); output z̈_s
+    a, b, _ = state_space(QuarterCar())  # Table 3.2's car
+    b = b[:, None]
     c = a[2:3]
     _, acc, _ = signal.lsim((a, b, c, np.zeros((1, 1))), z_r, t)
     out = Path(args.out)

@@ -36,11 +36,12 @@ def main() -> int:
     p.add_argument("--rrd", action="store_true", help="also write a recording per run")
     args = p.parse_args()
 
+    from unsprung.compare import DEFAULT_CONTROLLERS
     from unsprung.road import load_road
     from unsprung.simulate import simulate
 
     road = load_road("gerotek_fatigue").window(60.0, 30.0)
-    controllers = ["passive", "sh", "uns", "frs", "stft"]
+    controllers = list(DEFAULT_CONTROLLERS)
     out = Path(tempfile.mkdtemp(prefix="unsprung-soak-"))
     start, warm = time.perf_counter(), None
     for i in range(args.runs):

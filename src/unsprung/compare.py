@@ -13,7 +13,6 @@ from __future__ import annotations
 import concurrent.futures
 import csv
 import io
-import json
 import math
 import multiprocessing
 import os
@@ -28,7 +27,7 @@ from pathlib import Path
 from unsprung import __version__
 from unsprung.control.registry import get_law
 from unsprung.errors import InputError
-from unsprung.fileio import ensure_dir, write_text
+from unsprung.fileio import ensure_dir, write_json, write_text
 from unsprung.plant import check_road_fits
 from unsprung.simulate import Case, SimConfig, check_speed, simulate_cases
 from unsprung.vehicle import CORNERS, build_car
@@ -191,7 +190,7 @@ def _write_tables(
         },
         **extra,
     }
-    write_text(out / "results.json", json.dumps(doc, indent=2, allow_nan=False) + "\n")
+    write_json(out / "results.json", doc)
     write_text(out / "summary.md", render_summary(rows, settings, extra))
     write_figures(rows, out, changed)
 
@@ -270,7 +269,8 @@ def run_compare(
     out = ensure_dir(settings.out)
     runs_dir = ensure_dir(out / "runs") if settings.rrd else None
     jobs = max(1, settings.jobs or os.cpu_count() or 1)
-    tasks = plan_tasks(roads, list(settings.roads), settings.speeds, jobs)
+    # in this process the roads validated above serve every batch; workers load their own
+    tasks = plan_tasks(roads, roads if jobs == 1 else list(settings.roads), settings.speeds, jobs)
     total = sum(t.cost for t in tasks)
     rows: list[dict] = []
     extra: dict = {"crossovers_hz": {}, "sim_steps": 0, "jobs": jobs}

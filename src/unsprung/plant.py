@@ -22,7 +22,7 @@ import numpy as np
 from unsprung.contact import MultiSurfaceGrid, SurfaceGrid, write_patches
 from unsprung.control.state import CornerState
 from unsprung.errors import InputError, SimulationError
-from unsprung.vehicle import CORNERS, CarInfo
+from unsprung.vehicle import CORNERS, CarInfo, corner_joint_index
 
 if TYPE_CHECKING:
     from unsprung.simulate import SimConfig
@@ -70,18 +70,18 @@ def check_road_fits(road, info: CarInfo) -> None:
         )
 
 
-def _joint_index(model, kind: str, attr: str) -> np.ndarray:
-    return np.array([getattr(model.joint(f"{c}_{kind}"), attr)[0] for c in CORNERS])
+def surface_grid(road, wheel_radius: float, cache: bool = True) -> SurfaceGrid:
+    """The wheel-centre surface ``envelope(R) + R`` of ``road`` as a grid.
 
-
-def surface_grid(road, wheel_radius: float) -> SurfaceGrid:
-    """The wheel-centre surface ``envelope(R) + R`` of ``road`` as a grid, built once per road."""
-    cache = road.__dict__.setdefault("_surface_grids", {})
-    if wheel_radius not in cache:
-        cache[wheel_radius] = SurfaceGrid(
-            road.x, road.y, road.envelope(wheel_radius) + wheel_radius
-        )
-    return cache[wheel_radius]
+    With ``cache`` it is built once per road and kept on the road.
+    """
+    kept = road.__dict__.setdefault("_surface_grids", {})
+    grid = kept.get(wheel_radius)
+    if grid is None:
+        grid = SurfaceGrid(road.x, road.y, road.envelope(wheel_radius) + wheel_radius)
+        if cache:
+            kept[wheel_radius] = grid
+    return grid
 
 
 class FullCarPlant:
@@ -156,10 +156,10 @@ class FullCarPlant:
         self._i_cog_acc = model.sensor("body_acc").adr[0] + 2
         pos = [model.sensor(f"{c}_wheel_pos").adr[0] for c in CORNERS]
         self._i_wheel_xy = np.array([[a, a + 1] for a in pos])
-        self._q_susp = _joint_index(model, "susp", "qposadr")
-        self._v_susp = _joint_index(model, "susp", "dofadr")
-        self._q_tyre = _joint_index(model, "tyre", "qposadr")
-        self._v_tyre = _joint_index(model, "tyre", "dofadr")
+        self._q_susp = corner_joint_index(model, "susp", "qposadr")
+        self._v_susp = corner_joint_index(model, "susp", "dofadr")
+        self._q_tyre = corner_joint_index(model, "tyre", "qposadr")
+        self._v_tyre = corner_joint_index(model, "tyre", "dofadr")
         self._a_damper = np.array([model.actuator(f"{c}_damper_act").id for c in CORNERS])
         self._a_motor = np.array([model.actuator(f"{c}_motor").id for c in CORNERS])
         self._a_steer = np.array([model.actuator(f"{c}_steer_act").id for c in ("fl", "fr")])
@@ -175,7 +175,10 @@ class FullCarPlant:
         info = self.info
         distinct = list({id(r): r for r in self.roads}.values())
         index = {id(r): i for i, r in enumerate(distinct)}
-        grids = [surface_grid(r, info.wheel_radius) for r in distinct]
+        # one road's cached grid is used as it is; several are concatenated into one table,
+        # and caching each on its road as well would hold every grid twice
+        cache = len(distinct) == 1
+        grids = [surface_grid(r, info.wheel_radius, cache) for r in distinct]
         self._grid = MultiSurfaceGrid(grids, [index[id(r)] for r in self.roads])
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.mocap_quat = self.batch.bind("mocap_quat")
@@ -238,17 +241,15 @@ class FullCarPlant:
         self.qpos[:, 3:7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
         self.qvel[:, 0] = v * np.cos(yaw)
         self.qvel[:, 1] = v * np.sin(yaw)
-        spin = _joint_index(self.model, "spin", "dofadr")
+        spin = corner_joint_index(self.model, "spin", "dofadr")
         self.qvel[:, spin] = (v / info.probe_radius)[:, None]
         self.batch.forward()
         if self.contact == "tangent":
             self.update_patches()
             self.batch.forward()
-        self.x_start = x_cog
         self.t_end = (end + 0.5 - (x_cog + info.rear_axle_x)) / v
         cfg = self.cfg
         self.n_control = np.ceil(self.t_end / cfg.control_dt).astype(int)  # per simulation
-        self.n_steps = int(self.n_control.max()) * cfg.control_every
 
     # --- the loop's plant interface ------------------------------------------------------
 
@@ -271,7 +272,7 @@ class FullCarPlant:
         t = float(self.batch.bind("time")[0])
         for i, c in zip(*np.nonzero(~np.isfinite(f_c)), strict=True):
             if self.errors[i] is None:
-                controller = self.groups_of(i)[0].controller.name if self.groups else "?"
+                controller = self.group_of(i).controller.name if self.groups else "?"
                 sensed = (
                     "a sensed signal is not finite"
                     if not np.isfinite(self._sense[i, :, c]).all()
@@ -360,16 +361,13 @@ class FullCarPlant:
             if self.errors[i] is None:
                 self.errors[i] = SimulationError(reason, t, i)
 
-    def groups_of(self, i: int):
-        """The controller group that drives simulation ``i``."""
-        return [g for g in self.groups if i in range(*g.rows.indices(self.n_sim))]
+    def group_of(self, i: int):
+        """The controller group that drives simulation ``i`` (the loop checks there is one)."""
+        return next(g for g in self.groups if i in range(*g.rows.indices(self.n_sim)))
 
     def tyre_load(self) -> np.ndarray:
-        """Tyre load F_z per corner (N): spring force plus the mass below the spring."""
-        info = self.info
-        q = self.qpos[:, self._q_tyre]
-        qd = self.qvel[:, self._v_tyre]
-        return info.f_z0 + info.k_t * q + info.c_t * qd
+        """Tyre load F_z per corner (N) now."""
+        return self.info.tyre_load(self.qpos[:, self._q_tyre], self.qvel[:, self._v_tyre])
 
 
 class Recorder:
@@ -382,7 +380,6 @@ class Recorder:
 
     def __init__(self, plant: FullCarPlant, n_rows: int):
         n, model = plant.n_sim, plant.model
-        self.n_rows = n_rows
         #: qvel columns: forward speed, suspension rates, tyre rates
         self.vel_index = np.concatenate(([0], plant._v_susp, plant._v_tyre))
         #: sensordata columns: the 16 corner z signals, CoG acceleration, wheel-centre heights

@@ -30,7 +30,7 @@ import numpy as np
 
 from unsprung import kpi
 from unsprung.errors import SimulationError
-from unsprung.vehicle import CORNERS, CarInfo
+from unsprung.vehicle import CORNERS, CarInfo, corner_joint_index
 
 
 @dataclass
@@ -111,12 +111,12 @@ def build_trace(plant, i: int) -> Trace:
     ctrl = rec.ctrl[:n, i].astype(float)  # suspension forces (4), motor torques (4)
     g = info.gravity
     sensed = sd[:, :16].reshape(n, 4, 4)
-    f_z = info.f_z0 + info.k_t * qpos[:, plant._q_tyre] + info.c_t * vel[:, 5:9]
-    spin = np.array([plant.model.joint(f"{c}_spin").qposadr[0] for c in CORNERS])
+    f_z = info.tyre_load(qpos[:, plant._q_tyre], vel[:, 5:9])
+    spin = corner_joint_index(plant.model, "spin", "qposadr")
     steer = np.array([plant.model.joint(f"{c}_steer").qposadr[0] for c in ("fl", "fr")])
     quat = qpos[:, 3:7]
     roll, pitch, yaw = _euler(quat)
-    controller = plant.groups_of(i)[0].controller
+    controller = plant.group_of(i).controller
     return Trace(
         t=(np.arange(n) * cfg.record_every + 1) * cfg.control_dt,
         pos=qpos[:, 0:3].copy(),

@@ -202,7 +202,7 @@ def simulate_cases(
     runs: list[Run | None] = [None] * len(cases)
     for sim, i in enumerate(order):
         case = cases[i]
-        ctrl = plant.groups_of(sim)[0].controller
+        ctrl = plant.group_of(sim).controller
         trace = build_trace(plant, sim)
         run = Run(
             road_of[i].name,

@@ -77,6 +77,11 @@ class CarInfo:
         """Rear axle behind the sprung CoG (negative), m."""
         return float(self.corner_x[2])
 
+    def tyre_load(self, tyre_q: np.ndarray, tyre_qd: np.ndarray) -> np.ndarray:
+        """Tyre load F_z per corner (N) from the tyre joints' position (m) and rate (m/s):
+        the static load plus the spring and damper forces."""
+        return self.f_z0 + self.k_t * tyre_q + self.c_t * tyre_qd
+
     def quarter_cars(self, c_a: float = C_A) -> list[QuarterCar]:
         """Each corner's equivalent quarter car: its static sprung load as m_s."""
         m_s = (self.f_z0 - (self.m_u + self.m_below) * self.gravity) / self.gravity
@@ -92,6 +97,11 @@ class CarInfo:
             )
             for i in range(4)
         ]
+
+
+def corner_joint_index(model: mujoco.MjModel, kind: str, attr: str) -> np.ndarray:
+    """``attr`` (``qposadr`` or ``dofadr``) of the joint ``{c}_{kind}`` of each corner."""
+    return np.array([getattr(model.joint(f"{c}_{kind}"), attr)[0] for c in CORNERS])
 
 
 #: Named elements a car model must have (``{c}`` for each corner), by MjSpec kind.

@@ -7,13 +7,15 @@ import math
 
 
 def speed_kmh(text: str) -> float:
-    """A driving speed in km/h, in (0, 200]."""
+    """A driving speed in km/h, in (0, :data:`unsprung.simulate.MAX_SPEED_KMH`]."""
+    from unsprung.simulate import MAX_SPEED_KMH  # here: the parser is built without mujoco
+
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not math.isfinite(value) or not 0 < value <= 200:
-        raise argparse.ArgumentTypeError(f"speed {text} km/h is outside (0, 200]")
+    if not math.isfinite(value) or not 0 < value <= MAX_SPEED_KMH:
+        raise argparse.ArgumentTypeError(f"speed {text} km/h is outside (0, {MAX_SPEED_KMH:g}]")
     return value
 
 
