@@ -28,7 +28,9 @@ class SimConfig:
     nthread: int | None = None  # None: one per simulation, up to the CPUs
     friction: float = 1.0
     torque_cap_fraction: float = 0.5
-    speed_bandwidth_rad_s: float = 8.0
+    # PI speed loop ω (rad/s): the lowest that holds every default run's 1 s average speed
+    # within 1 % (docs/physics.md, "The driver")
+    speed_bandwidth_rad_s: float = 5.0
     lateral_freq_hz: float = 0.3
     lateral_damping: float = 0.9
     max_steer_rad: float = 0.1
