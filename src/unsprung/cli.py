@@ -15,7 +15,7 @@ from unsprung import __version__
 from unsprung.errors import InputError, SimulationError
 
 #: Sub-command modules, in the order ``unsprung --help`` lists them.
-COMMANDS = ("compare", "run", "replay", "qc", "roads", "metrics", "bench", "cache")
+COMMANDS = ("compare", "sweep", "run", "replay", "qc", "roads", "metrics", "bench", "cache")
 
 
 class Parser(argparse.ArgumentParser):

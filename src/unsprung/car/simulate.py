@@ -40,7 +40,9 @@ from unsprung.control.registry import build_controller
 from unsprung.errors import InputError
 
 #: A controller: a registry name, ``(name, parameter overrides)``, or a callable that builds
-#: a :class:`~unsprung.control.controllers.Controller` from the corners' quarter cars.
+#: a :class:`~unsprung.control.controllers.Controller` from the corners' quarter cars. Among
+#: the overrides, ``c_a`` (N·s/m) is the active damping of the corners' quarter cars (the
+#: laws' gain, and what the mixed laws' crossovers are computed with).
 ControllerSpec = str | tuple[str, dict] | Callable
 
 
@@ -51,8 +53,10 @@ def _build_controllers(specs: Sequence[ControllerSpec], info: CarInfo) -> list[C
         if callable(spec):
             out.append(spec(corners))
             continue
-        name, params = (spec, {}) if isinstance(spec, str) else spec
-        out.append(build_controller(name, corners, **params))
+        name, params = (spec, {}) if isinstance(spec, str) else (spec[0], dict(spec[1]))
+        c_a = params.pop("c_a", None)
+        quarter = corners if c_a is None else info.quarter_cars(float(c_a))
+        out.append(build_controller(name, quarter, **params))
     return out
 
 
@@ -71,6 +75,7 @@ def simulate_cases(
     config: SimConfig | None = None,
     progress: Callable[[float], None] | None = None,
     contact: str = "tangent",
+    vehicle_params: dict | None = None,
 ) -> list[Run]:
     """Run every case in one batch (cars on different roads at different speeds).
 
@@ -78,7 +83,8 @@ def simulate_cases(
     runs come back in the order of ``cases``. A car stops when its rear axle leaves its
     scored section. With ``contact`` other than ``tangent`` every case must be on the same
     road (the road is then part of the model). A run that fails carries its
-    :class:`SimulationError` in ``Run.error`` and the others go on.
+    :class:`SimulationError` in ``Run.error`` and the others go on. ``vehicle_params``
+    changes the car's parameters (:func:`unsprung.car.vehicle.car_spec`).
     """
     from unsprung.road import Road, load_road
 
@@ -95,7 +101,11 @@ def simulate_cases(
     if contact != "tangent" and len(roads) > 1:
         raise InputError(f"contact {contact!r} puts the road in the model: one road per batch")
     model, info = build_car(
-        road_of[0] if contact != "tangent" else None, vehicle, cfg.timestep, contact
+        road_of[0] if contact != "tangent" else None,
+        vehicle,
+        cfg.timestep,
+        contact,
+        params=vehicle_params,
     )
     for road in roads.values():
         check_road_fits(road, info)
@@ -153,7 +163,7 @@ def _controller_key(spec: ControllerSpec):
         return spec
     if callable(spec):
         return id(spec)
-    return (spec[0], tuple(sorted(spec[1].items())))
+    return (spec[0], tuple(sorted((k, repr(v)) for k, v in spec[1].items())))
 
 
 def simulate_batch(

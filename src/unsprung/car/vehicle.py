@@ -185,14 +185,55 @@ def _below_mass(spec: mujoco.MjSpec, c: str) -> float:
     return spec.body(f"{c}_tread").mass + spec.body(f"{c}_wheel").mass
 
 
-def car_spec(vehicle: str = "iwm") -> mujoco.MjSpec:
+#: Vehicle parameters a study may change (:func:`car_spec`), each for all four corners or,
+#: with ``_front`` / ``_rear``, for one axle: (unit, lowest, highest).
+VEHICLE_PARAMS = {
+    "m_u": ("kg", 20.0, 300.0),  # unsprung mass per corner: hub + wheel + tread
+    "k_s": ("N/m", 1.0e3, 1.0e6),
+    "c_s": ("N·s/m", 0.0, 1.0e5),
+    "k_t": ("N/m", 1.0e4, 5.0e6),
+    "c_t": ("N·s/m", 0.0, 1.0e4),
+}
+
+
+def check_vehicle_params(params: dict) -> dict[str, tuple[float, float]]:
+    """Validate ``{name: value}`` (names of :data:`VEHICLE_PARAMS`, optionally ``_front`` or
+    ``_rear``) and return ``{name: (front value, rear value)}`` with ``None`` where unchanged.
+
+    Raises
+    ------
+    InputError
+        An unknown name or a value out of range.
+    """
+    out: dict[str, list] = {}
+    for key, value in params.items():
+        axle = "front" if key.endswith("_front") else "rear" if key.endswith("_rear") else ""
+        base = key[: -len(axle) - 1] if axle else key
+        if base not in VEHICLE_PARAMS:
+            names = ", ".join(VEHICLE_PARAMS)
+            raise InputError(f"unknown vehicle parameter {key!r}; known: {names} (+ _front, _rear)")
+        unit, low, high = VEHICLE_PARAMS[base]
+        ok = isinstance(value, int | float) and not isinstance(value, bool)
+        if not ok or not low <= value <= high:
+            raise InputError(f"vehicle parameter {key}: must be in [{low:g}, {high:g}] {unit}, got {value!r}")
+        pair = out.setdefault(base, [None, None])
+        for i in (0, 1) if not axle else ((0,) if axle == "front" else (1,)):
+            pair[i] = float(value)
+    return {k: tuple(v) for k, v in out.items()}
+
+
+def car_spec(vehicle: str = "iwm", params: dict | None = None) -> mujoco.MjSpec:
     """The car's ``MjSpec``, derived numbers set.
 
     ``vehicle`` is "iwm", "conventional" (the bundled model with 70 or 56 kg unsprung per
     corner), or the path of an MJCF file of one's own built like ``models/iwm_car.xml``
     (its masses are kept; its springrefs and axle positions are derived the same way).
+    ``params`` changes :data:`VEHICLE_PARAMS` (see :func:`check_vehicle_params`); an
+    unsprung mass moves mass to or from the body, so the total mass and CoG stay, as for
+    the conventional variant.
     """
     unsprung = _check_vehicle(vehicle)
+    changes = check_vehicle_params(params or {})
     path = models_dir() / "iwm_car.xml" if unsprung is not None else Path(vehicle)
     spec = load_model_spec(path)
     body = spec.body("chassis")
@@ -204,9 +245,24 @@ def car_spec(vehicle: str = "iwm") -> mujoco.MjSpec:
     a_total = x_f - x_cog  # body origin is the sprung CoG, so this includes it (at x = 0)
     wheelbase = x_f - x_r
     if unsprung is not None:
-        for c in CORNERS:
-            spec.body(f"{c}_hub").mass = unsprung - _below_mass(spec, c)
-        body.mass = total - 4 * unsprung
+        m_corner = dict.fromkeys(CORNERS, unsprung)
+    for c in CORNERS:
+        axle = 0 if c in FRONT else 1
+        if "m_u" in changes and changes["m_u"][axle] is not None:
+            m_corner[c] = changes["m_u"][axle]
+        if m_corner[c] <= _below_mass(spec, c):
+            raise InputError(
+                f"vehicle parameter m_u: {m_corner[c]:g} kg at {c} is not more than the wheel"
+                f" and tread below the tyre spring ({_below_mass(spec, c):g} kg)"
+            )
+        spec.body(f"{c}_hub").mass = m_corner[c] - _below_mass(spec, c)
+        for name, joint in (("k_s", "susp"), ("k_t", "tyre")):
+            if name in changes and changes[name][axle] is not None:
+                spec.joint(f"{c}_{joint}").stiffness[0] = changes[name][axle]
+        for name, joint in (("c_s", "susp"), ("c_t", "tyre")):
+            if name in changes and changes[name][axle] is not None:
+                spec.joint(f"{c}_{joint}").damping[0] = changes[name][axle]
+    body.mass = total - sum(m_corner.values())
     set_derived(spec, total, a_total, wheelbase)
     return spec
 
@@ -361,13 +417,14 @@ def build_car(
     timestep: float | None = None,
     contact: str = "tangent",
     visual: bool = False,
+    params: dict | None = None,
 ):
     """Compile the car (on ``road`` if given) and read it back: ``(model, CarInfo)``.
 
     ``visual`` adds the raw road as a visual heightfield (for a viewer; simulations and
-    recordings do without it).
+    recordings do without it); ``params`` changes vehicle parameters (:func:`car_spec`).
     """
-    spec = car_spec(vehicle)
+    spec = car_spec(vehicle, params)
     if timestep is not None:
         spec.option.timestep = timestep
     if road is not None:

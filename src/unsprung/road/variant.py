@@ -191,5 +191,5 @@ def replace_value(old, new):
     """``new``, as a float where the file had a float and ``new`` is a whole number."""
     if isinstance(old, float) and isinstance(new, int) and not isinstance(new, bool):
         return float(new)
-    return new
+    return list(new) if isinstance(new, tuple) else new  # TOML arrays parse as lists
 

@@ -1,0 +1,110 @@
+"""The distributed engine: tasks on Dask distributed, here or on a cluster.
+
+:func:`cluster` gives a :class:`distributed.Client`: on an existing scheduler when an
+address is given (``tcp://HOST:PORT``, or ``$DASK_SCHEDULER_ADDRESS``), else on a
+``LocalCluster`` of worker processes on this machine, one per core with one thread each,
+so the workers' MuJoCo batches (one thread each) do not oversubscribe the cores.
+
+:func:`run_tasks` submits every task (longest first), hands each result to a callback as it
+arrives (in this process: the caller writes its tables there), and returns the tasks that
+failed for a reason outside the simulation (a worker lost more often than Dask retries, an
+exception in the task). A lost worker's task is rerun by Dask on another worker; since
+results are taken only from the futures, none is lost or taken twice. On an interrupt
+the futures are cancelled before the exception goes on.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+ADDRESS_ENV = "DASK_SCHEDULER_ADDRESS"
+
+
+@dataclass(frozen=True)
+class Task:
+    """A unit of work: ``fn(*args)``, a label for progress and a relative cost."""
+
+    fn: Callable
+    args: tuple
+    label: str
+    cost: float = 1.0
+
+
+@contextlib.contextmanager
+def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterator:
+    """A Dask client on ``scheduler`` (or ``$DASK_SCHEDULER_ADDRESS``), else a local cluster.
+
+    Parameters
+    ----------
+    scheduler : str, optional
+        ``tcp://HOST:PORT`` of a running ``dask scheduler``.
+    workers : int, optional
+        Worker processes of the local cluster (default: one per CPU).
+
+    Raises
+    ------
+    InputError
+        A scheduler that cannot be reached (within 10 s).
+    """
+    from distributed import Client, LocalCluster
+
+    from unsprung.errors import InputError
+
+    address = scheduler or os.environ.get(ADDRESS_ENV) or None
+    if address:
+        try:
+            client = Client(address, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise InputError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    n = max(1, workers or os.cpu_count() or 1)
+    with (
+        LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        ) as local,
+        Client(local) as client,
+    ):
+        yield client
+
+
+def run_tasks(
+    client,
+    tasks: Sequence[Task],
+    on_result: Callable[[Task, object], None],
+) -> list[tuple[Task, BaseException]]:
+    """Run ``tasks`` on ``client``; ``on_result(task, result)`` as each completes.
+
+    Returns the ``(task, exception)`` of the tasks that failed; the others all completed.
+    """
+    from distributed import as_completed
+
+    futures = {}
+    for i, task in enumerate(sorted(tasks, key=lambda t: -t.cost)):
+        # priority: the longest first; pure=False: a rerun is a new task, not a cached one
+        future = client.submit(task.fn, *task.args, pure=False, priority=len(tasks) - i)
+        futures[future] = task
+    failed = []
+    try:
+        for future in as_completed(list(futures)):
+            task = futures[future]
+            if future.status == "error":
+                failed.append((task, future.exception()))
+            else:
+                on_result(task, future.result())
+            future.release()
+    except BaseException:
+        client.cancel(list(futures))
+        raise
+    return failed
