@@ -17,9 +17,10 @@ The car starts at its static equilibrium on the flat lead-in, at speed (wheels r
 section; metrics cover the time from the front axle entering the scored section to the
 rear axle leaving it.
 
-Driver: a PI speed controller (drive force m·(2ω·e + ω²·∫e) on the speed error e, ω = 5 rad/s,
-updated at 50 Hz) shares the drive force equally between the four in-wheel motors, each torque capped at half of what its tyre can carry at rest (0.5·μ·F_z0·R); a
-lateral controller steers the front wheels on the centre line (kinematic bicycle model,
+Driver: a PI speed controller (drive force m·(2ω·e + ω²·∫e) on the speed error e, ω = 5
+rad/s, updated at 50 Hz) shares the drive force equally between the four in-wheel motors,
+each torque capped at half of what its tyre can carry at rest (0.5·μ·F_z0·R); a lateral
+controller steers the front wheels on the centre line (kinematic bicycle model,
 gains scheduled with speed for a 0.3 Hz, ζ = 0.9 lateral response).
 """
 

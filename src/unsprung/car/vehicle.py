@@ -215,7 +215,9 @@ def check_vehicle_params(params: dict) -> dict[str, tuple[float, float]]:
         unit, low, high = VEHICLE_PARAMS[base]
         ok = isinstance(value, int | float) and not isinstance(value, bool)
         if not ok or not low <= value <= high:
-            raise InputError(f"vehicle parameter {key}: must be in [{low:g}, {high:g}] {unit}, got {value!r}")
+            raise InputError(
+                f"vehicle parameter {key}: must be in [{low:g}, {high:g}] {unit}, got {value!r}"
+            )
         pair = out.setdefault(base, [None, None])
         for i in (0, 1) if not axle else ((0,) if axle == "front" else (1,)):
             pair[i] = float(value)

@@ -192,4 +192,3 @@ def replace_value(old, new):
     if isinstance(old, float) and isinstance(new, int) and not isinstance(new, bool):
         return float(new)
     return list(new) if isinstance(new, tuple) else new  # TOML arrays parse as lists
-

@@ -31,7 +31,9 @@ def _road(variant):
     return variant.load()
 
 
-def run_batch(runs: list[dict], spec_path: str | None = None, nthread: int | None = 1) -> list[dict]:
+def run_batch(
+    runs: list[dict], spec_path: str | None = None, nthread: int | None = 1
+) -> list[dict]:
     """Run ``runs`` (sharing vehicle, tyre, time step and speed) in one MuJoCo batch.
 
     ``spec_path`` is the sweep spec's file: relative road files are found beside it.

@@ -45,10 +45,12 @@ from pathlib import Path
 from unsprung import fileio
 from unsprung.errors import InputError
 
-#: The base fields of a run, their defaults (None: required) and checks.
+#: A base field without a default.
+REQUIRED = "required"
+#: The base fields of a run and their defaults.
 FIELDS = {
-    "road": None,
-    "speed_kmh": None,
+    "road": REQUIRED,
+    "speed_kmh": REQUIRED,
     "controller": "passive",
     "vehicle": "iwm",
     "tyre": "enveloping",
@@ -106,7 +108,9 @@ def parse_sweep(data: dict, path: Path) -> Sweep:
     """Check and expand a parsed spec; see :func:`read_sweep`."""
     unknown = set(data) - {"sweep", "base", "axes", "sample"}
     if unknown:
-        raise InputError(f"{path}: unknown table [{sorted(unknown)[0]}] (sweep, base, axes, sample)")
+        raise InputError(
+            f"{path}: unknown table [{sorted(unknown)[0]}] (sweep, base, axes, sample)"
+        )
     head = _table(data, "sweep", path)
     name, batch_size = _head(head, path)
     base = _table(data, "base", path)
@@ -116,7 +120,7 @@ def parse_sweep(data: dict, path: Path) -> Sweep:
         check_field(path, f"base.{key}", key)
     grid = _axes(axes, path)
     sampled = _samples(sample, path)
-    missing = [k for k, v in FIELDS.items() if v is None and k not in base and k not in grid]
+    missing = [k for k, v in FIELDS.items() if v is REQUIRED and k not in base and k not in grid]
     missing = [k for k in missing if k not in sampled[0]]
     if missing:
         raise InputError(f"{path}: base.{missing[0]} is required (or an axis of it)")
@@ -143,7 +147,9 @@ def _head(head: dict, path: Path) -> tuple[str | None, int]:
         raise InputError(f"{path}: sweep.name must be a non-empty string, got {name!r}")
     size = head.get("batch_size", DEFAULT_BATCH_SIZE)
     if isinstance(size, bool) or not isinstance(size, int) or not 1 <= size <= 200:
-        raise InputError(f"{path}: sweep.batch_size must be a whole number in [1, 200], got {size!r}")
+        raise InputError(
+            f"{path}: sweep.batch_size must be a whole number in [1, 200], got {size!r}"
+        )
     return name, size
 
 
@@ -157,7 +163,9 @@ def check_field(path: Path, where: str, key: str) -> None:
     if base in VEHICLE_PARAMS:
         return
     known = ", ".join([*FIELDS, *VEHICLE_PARAMS])
-    raise InputError(f"{path}: unknown field {where} (fields: {known}, road.<toml path>, param.<name>)")
+    raise InputError(
+        f"{path}: unknown field {where} (fields: {known}, road.<toml path>, param.<name>)"
+    )
 
 
 def _axes(axes: dict, path: Path) -> dict[str, list]:
@@ -176,7 +184,9 @@ def _samples(sample: dict, path: Path) -> tuple[dict[str, tuple[float, float]], 
         return {}, 0, 0
     n = sample.get("samples")
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_RUNS:
-        raise InputError(f"{path}: sample.samples must be a whole number in [1, {MAX_RUNS}], got {n!r}")
+        raise InputError(
+            f"{path}: sample.samples must be a whole number in [1, {MAX_RUNS}], got {n!r}"
+        )
     seed = sample.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError(f"{path}: sample.seed must be a whole number ≥ 0, got {seed!r}")
@@ -192,7 +202,9 @@ def _samples(sample: dict, path: Path) -> tuple[dict[str, tuple[float, float]], 
             and value[0] < value[1]
         )
         if not ok:
-            raise InputError(f"{path}: sample.{key} must be a range [low, high] with low < high, got {value!r}")
+            raise InputError(
+                f"{path}: sample.{key} must be a range [low, high] with low < high, got {value!r}"
+            )
         ranges[key] = (float(value[0]), float(value[1]))
     if not ranges:
         raise InputError(f"{path}: [sample] needs at least one range, e.g. k_s = [20000, 40000]")
@@ -287,7 +299,11 @@ def _check_runs(runs: list[dict], path: Path) -> None:
                 elif field == "timestep":
                     SimConfig(timestep=value)
                 elif field == "c_a" and value is not None:
-                    if isinstance(value, bool) or not isinstance(value, int | float) or not 0 < value <= 1e5:
+                    if (
+                        isinstance(value, bool)
+                        or not isinstance(value, int | float)
+                        or not 0 < value <= 1e5
+                    ):
                         raise InputError("must be a number in (0, 1e5] N·s/m")
             except InputError as exc:
                 fail(field, value, exc)
