@@ -47,6 +47,17 @@ def worker_count(text: str) -> int:
     return value
 
 
+def seed_count(text: str) -> int:
+    """A number of road seeds, 1 to 100."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 1 <= value <= 100:
+        raise argparse.ArgumentTypeError(f"--seeds must be in [1, 100], got {value}")
+    return value
+
+
 def add_jobs_option(p: argparse.ArgumentParser) -> None:
     """``--jobs N``: worker processes (default one per CPU; 1 runs in this process)."""
     p.add_argument(

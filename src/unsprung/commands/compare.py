@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from unsprung.commands.arguments import add_jobs_option, add_tyre_option, speed_kmh
+from unsprung.commands.arguments import add_jobs_option, add_tyre_option, seed_count, speed_kmh
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,6 +30,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="iwm, conventional, or an MJCF file built like models/iwm_car.xml",
     )
     add_tyre_option(p)
+    p.add_argument(
+        "--seeds",
+        type=seed_count,
+        metavar="N",
+        help="run each road with N random-layer seeds (its file's seed, +1, …), every controller"
+        " on the same ones; ratios to passive as mean and 95 %% interval (default: the file's"
+        " seed only; recordings of the first seed)",
+    )
     p.add_argument("--out", default="results", metavar="DIR", help="output directory")
     p.add_argument("--no-rrd", action="store_true", help="do not write rerun recordings")
     add_jobs_option(p)
@@ -49,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
         out=Path(args.out),
         rrd=not args.no_rrd,
         jobs=args.jobs,
+        seeds=args.seeds,
     )
     result = run_compare(settings, terminal_progress())
     failed = [r for r in result.rows if r["status"] != "ok"]

@@ -21,7 +21,7 @@ ROAD_CACHE_SIZE = 4
 
 def kpi_columns() -> tuple[str, ...]:
     """The KPI and run columns of a row: every key of ``unsprung run --json`` but the names."""
-    from unsprung.study.compare import CORNER_KEYS, KPI_KEYS, RUN_KEYS
+    from unsprung.study.columns import CORNER_KEYS, KPI_KEYS, RUN_KEYS
 
     return (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS)
 

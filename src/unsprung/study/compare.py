@@ -10,27 +10,31 @@ fails keeps its row with the reason; the others go on.
 
 from __future__ import annotations
 
-import concurrent.futures
 import csv
+import functools
 import io
 import math
-import multiprocessing
 import os
 import platform
-import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 from unsprung import __version__
 from unsprung.car.plant import check_road_fits
 from unsprung.car.simulate import Case, SimConfig, check_speed, simulate_cases
-from unsprung.car.vehicle import CORNERS, build_car
+from unsprung.car.vehicle import build_car
 from unsprung.control.registry import get_law
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_json, write_text
+from unsprung.road.variant import RoadVariant
+
+# the columns live in study.columns (the report and sweeps read them too); re-exported here
+from unsprung.study.columns import CORNER_KEYS, CSV_COLUMNS, KPI_KEYS, RUN_KEYS
+from unsprung.study.engine import Task as EngineTask
+from unsprung.study.engine import cluster, run_tasks
 
 DEFAULT_ROADS = (
     "gerotek_parallel_corrugations",
@@ -40,31 +44,9 @@ DEFAULT_ROADS = (
 )
 DEFAULT_SPEEDS = (10.0, 60.0)
 DEFAULT_CONTROLLERS = ("passive", "sh", "uns", "frs", "stft")
-
-KPI_KEYS = ("a_peak", "vdv_v", "vdv_ms", "msdv", "aw_v", "sigma_fz", "e_c")
-CORNER_KEYS = tuple(f"{q}_{c}" for q in ("sigma_fz", "e_c", "liftoff") for c in CORNERS)
-RUN_KEYS = (
-    "speed_mean_kmh",
-    "speed_max_error_kmh",
-    "speed_max_error_1s_kmh",
-    "lateral_max_m",
-    "saturation",
-    "stop_hits",
-    "overtravel_max_m",
-    "sim_time_s",
-    "wall_time_s",
-)
-CSV_COLUMNS = (
-    "road",
-    "speed_kmh",
-    "controller",
-    "vehicle",
-    "status",
-    "error",
-    *KPI_KEYS,
-    *CORNER_KEYS,
-    *RUN_KEYS,
-)
+MAX_SEEDS = 100
+#: Road realisations per task when there are more than the workers need (20 cars a task).
+ROADS_PER_TASK = 4
 
 
 @dataclass
@@ -79,6 +61,7 @@ class CompareSettings:
     rrd: bool = True
     config: SimConfig = field(default_factory=SimConfig)
     jobs: int | None = None  # worker processes; None: one per CPU
+    seeds: int | None = None  # random-layer seeds per road; None: each road file's own
 
 
 @dataclass
@@ -110,6 +93,11 @@ def validate(settings: CompareSettings) -> list:
             get_law(c)
     if len(set(names)) != len(names):
         raise InputError(f"a controller is listed twice: {', '.join(names)}")
+    seeds = settings.seeds
+    if seeds is not None and (
+        isinstance(seeds, bool) or not isinstance(seeds, int) or not 1 <= seeds <= MAX_SEEDS
+    ):
+        raise InputError(f"seeds must be a whole number in [1, {MAX_SEEDS}], got {seeds!r}")
     # a named variant, or a model file that has every part
     _, info = build_car(None, settings.vehicle)
     roads = [load_road(name) for name in settings.roads]
@@ -118,10 +106,11 @@ def validate(settings: CompareSettings) -> list:
     return roads
 
 
-def run_row(run) -> dict:
-    """One ``kpis.csv`` row of a run."""
+def run_row(run, seed: int | None = None) -> dict:
+    """One ``kpis.csv`` row of a run (``seed``: its road's random-layer seed)."""
     row = {
         "road": run.road,
+        "seed": seed,
         "speed_kmh": run.speed_kmh,
         "controller": run.controller,
         "vehicle": run.vehicle,
@@ -198,45 +187,81 @@ def _write_tables(
 
 
 @dataclass(frozen=True)
+class RoadRun:
+    """A road realisation of the comparison: its variant, seed, and whether to record it."""
+
+    variant: object  # unsprung.road.variant.RoadVariant
+    seed: int | None
+    record: bool
+
+
+@dataclass(frozen=True)
 class Task:
-    """A batch of the comparison: some roads at one speed, with every controller."""
+    """A batch of the comparison: some road realisations at one speed, every controller."""
 
     speed_kmh: float
-    roads: tuple  # road specs (names, paths) or Road objects
+    roads: tuple  # RoadRun
     cost: float  # relative cost, for scheduling the longest first
 
 
-def plan_tasks(roads: Sequence, road_specs: Sequence, speeds: Sequence[float], jobs: int):
-    """Split the comparison into batches: per speed, the roads shared out over ``jobs``.
+def road_runs(settings: CompareSettings) -> list[RoadRun]:
+    """Every road realisation: each road's own seed, or ``settings.seeds`` seeds from it
+    (the file's seed, +1, +2 …); a road without a random layer (CRG) runs once. Only the
+    first seed of each road is recorded."""
+    from unsprung.road.variant import RoadVariant
+
+    out = []
+    for name in settings.roads:
+        spec = RoadVariant(str(name)).spec()
+        random = spec.roughness is not None
+        n = settings.seeds if (settings.seeds and random) else 1
+        for k in range(n):
+            seed = spec.seed + k if random else None
+            variant = RoadVariant(str(name), seed if settings.seeds and random else None)
+            out.append(RoadRun(variant, seed, record=k == 0))
+    return out
+
+
+def plan_tasks(runs: Sequence[RoadRun], lengths: dict, speeds: Sequence[float], jobs: int):
+    """Split the comparison into batches: per speed, the road realisations shared out.
 
     Every car of a batch shares its Python cost per step, so batches are as large as the
-    worker processes allow; slow (low-speed) batches run first.
+    worker processes allow (up to :data:`ROADS_PER_TASK` realisations, so that seed
+    ensembles still spread over the workers); slow (low-speed) batches run first.
     """
     tasks = []
     for speed in speeds:
-        chunks = min(jobs, len(road_specs))
+        chunks = min(len(runs), max(jobs, math.ceil(len(runs) / ROADS_PER_TASK)))
         for c in range(chunks):
-            members = tuple(range(c, len(road_specs), chunks))
-            cost = sum(r.length_m for r in (roads[i] for i in members)) / speed
-            tasks.append(Task(speed, tuple(road_specs[i] for i in members), cost))
+            members = tuple(runs[i] for i in range(c, len(runs), chunks))
+            cost = sum(lengths[m.variant.road] for m in members) / speed
+            tasks.append(Task(speed, members, cost))
     return sorted(tasks, key=lambda t: -t.cost)
 
 
-def run_task(task: Task, controllers, vehicle, config, runs_dir, progress=None):
-    """Run one batch (in this process or a worker): its KPI rows, steps and crossovers."""
-    from unsprung.road import Road, load_road
+@functools.lru_cache(maxsize=8)
+def _load(variant):
+    return variant.load()
 
-    # one Road object per road, shared by its cars and their recordings (mesh built once)
-    roads = [r if isinstance(r, Road) else load_road(r) for r in task.roads]
+
+def run_task(task: Task, controllers, vehicle, config, runs_dir, progress=None, loaded=None):
+    """Run one batch (in this process or a worker): its KPI rows, steps and crossovers.
+
+    ``loaded`` maps variants to roads already built (in this process); workers build theirs.
+    """
+    loaded = loaded or {}
+    # one Road object per realisation, shared by its cars and their recordings
+    roads = [loaded.get(r.variant) or _load(r.variant) for r in task.roads]
     cases = [Case(road, task.speed_kmh, c) for road in roads for c in controllers]
+    meta = [r for r in task.roads for _ in controllers]
     runs = simulate_cases(cases, vehicle, config, progress)
     rows, crossovers, steps = [], {}, 0
-    for run, case in zip(runs, cases, strict=True):
+    for run, case, rr in zip(runs, cases, meta, strict=True):
         steps += run.trace.t.size
-        rows.append(run_row(run))
+        rows.append(run_row(run, rr.seed))
         if run.crossovers_hz is not None:
             crossovers[run.controller] = _json_crossovers(run.crossovers_hz)
-        if runs_dir is not None:
+        if runs_dir is not None and rr.record:
             _record(run, case.road, runs_dir)
     return rows, steps, crossovers
 
@@ -253,6 +278,7 @@ def _ordered(rows: list[dict], roads: list, settings: CompareSettings) -> list[d
             road_rank.get(r["road"], 0),
             speed_rank.get(float(r["speed_kmh"]), 0),
             ctrl_rank.get(r["controller"], len(names)),
+            r["seed"] if r["seed"] is not None else -1,
         )
 
     return sorted(rows, key=key)
@@ -271,11 +297,14 @@ def run_compare(
     out = ensure_dir(settings.out)
     runs_dir = ensure_dir(out / "runs") if settings.rrd else None
     jobs = max(1, settings.jobs or os.cpu_count() or 1)
-    # in this process the roads validated above serve every batch; workers load their own
-    tasks = plan_tasks(roads, roads if jobs == 1 else list(settings.roads), settings.speeds, jobs)
+    realisations = road_runs(settings)
+    lengths = {str(name): road.length_m for name, road in zip(settings.roads, roads, strict=True)}
+    tasks = plan_tasks(realisations, lengths, settings.speeds, jobs)
+    # in this process the roads validated above serve the files' own seeds
+    loaded = {RoadVariant(str(n)): r for n, r in zip(settings.roads, roads, strict=True)}
     total = sum(t.cost for t in tasks)
     rows: list[dict] = []
-    extra: dict = {"crossovers_hz": {}, "sim_steps": 0, "jobs": jobs}
+    extra: dict = {"crossovers_hz": {}, "sim_steps": 0, "jobs": jobs, "seeds": settings.seeds}
     t0 = time.perf_counter()
     done = 0.0
 
@@ -290,7 +319,7 @@ def run_compare(
         _write_tables(settings, rows, extra, changed)
         done += task.cost
         if progress:
-            progress(f"{task.speed_kmh:g} km/h on {len(task.roads)} road(s) done", done / total)
+            progress(f"{_task_label(task)} done", done / total)
 
     args = (settings.controllers, settings.vehicle, settings.config, runs_dir)
     if jobs == 1:
@@ -298,45 +327,34 @@ def run_compare(
 
             def report(frac, task=task):
                 if progress:
-                    progress(
-                        f"{task.speed_kmh:g} km/h on {len(task.roads)} road(s)",
-                        (done + frac * task.cost) / total,
-                    )
+                    progress(_task_label(task), (done + frac * task.cost) / total)
 
-            merge(task, run_task(task, *args, progress=report))
+            merge(task, run_task(task, *args, progress=report, loaded=loaded))
     else:
-        ctx = multiprocessing.get_context("spawn")
-        pool = concurrent.futures.ProcessPoolExecutor(
-            jobs, mp_context=ctx, initializer=_worker_init
-        )
-        try:
-            futures = {pool.submit(run_task, task, *args): task for task in tasks}
-            for future in concurrent.futures.as_completed(futures):
-                merge(futures[future], future.result())
-        except BaseException:
-            # an interrupt (or a failure) stops the workers at once; what completed is
-            # already written whole, what did not leaves no file under a final name
-            _stop(pool)
-            raise
-        pool.shutdown()
+        # one MuJoCo thread per worker process: the workers are the parallelism
+        config = replace(settings.config, nthread=1)
+        engine_tasks = [
+            EngineTask(run_task, (task, settings.controllers, settings.vehicle, config, runs_dir),
+                       _task_label(task), task.cost)
+            for task in tasks
+        ]  # fmt: skip
+        by_id = {id(t): task for t, task in zip(engine_tasks, tasks, strict=True)}
+        with cluster(workers=jobs) as client:
+            lost = run_tasks(client, engine_tasks, lambda t, result: merge(by_id[id(t)], result))
+        if lost:
+            task, exc = lost[0]
+            raise RuntimeError(f"{task.label}: {type(exc).__name__}: {exc}")
     files = {p.name: p.stat().st_size for p in sorted(out.glob("*")) if p.is_file()}
     if runs_dir is not None:
         files.update({f"runs/{p.name}": p.stat().st_size for p in sorted(runs_dir.glob("*.rrd"))})
     return CompareResult(rows, out, time.perf_counter() - t0, extra["sim_steps"], files)
 
 
-def _worker_init() -> None:
-    """Workers leave Ctrl-C to the main process, which stops them (no traceback each)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _stop(pool: concurrent.futures.ProcessPoolExecutor) -> None:
-    processes = list(getattr(pool, "_processes", {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for p in processes:
-        p.terminate()
-    for p in processes:
-        p.join(timeout=5)
+def _task_label(task: Task) -> str:
+    names = list(dict.fromkeys(Path(r.variant.road).stem for r in task.roads))
+    seeds = len(task.roads) // max(1, len(names))
+    what = ", ".join(names) + (f" ({seeds} seeds each)" if seeds > 1 else "")
+    return f"{task.speed_kmh:g} km/h on {what}"
 
 
 def _json_crossovers(table) -> list[list[float | None]]:

@@ -72,7 +72,7 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
             threads_per_worker=1,
             processes=True,
             dashboard_address=None,
-            silence_logs=logging.ERROR,
+            silence_logs=logging.CRITICAL,  # task errors come back through the futures
         ) as local,
         Client(local) as client,
     ):

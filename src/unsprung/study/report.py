@@ -2,7 +2,10 @@
 
 Agreement is counted on the thesis's *findings*: for each table, KPI (a_peak, VDV_v, VDV_ms,
 σ_Fz) and controller (FRS, STFT, SH, UNS), whether the controller is better (lower) or
-worse than the nominal passive car. A finding is reproduced when our run says the same.
+worse than the nominal passive car. With one road realisation a finding is reproduced when
+our run says the same; with a seed ensemble (``compare --seeds N``) it is reproduced,
+contradicted or undecided by the 95 % interval of the paired ratio to passive
+(:mod:`unsprung.study.ensemble`), and the tables show the means over seeds.
 """
 
 from __future__ import annotations
@@ -14,6 +17,14 @@ from pathlib import Path
 import numpy as np
 
 from unsprung.fileio import write_bytes
+from unsprung.study.ensemble import (
+    REPRODUCED,
+    UNDECIDED,
+    Interval,
+    paired_ratios,
+    seed_means,
+    verdict,
+)
 from unsprung.study.thesis import COLUMNS, ROW_CONTROLLER, ROWS, full_car_table
 from unsprung.tables import markdown_table
 
@@ -52,8 +63,14 @@ def ours_table(group: dict[str, dict]) -> dict[str, tuple]:
     return out
 
 
-def findings(ours: dict[str, tuple], theirs: dict[str, tuple]) -> list[dict]:
-    """The thesis's better/worse-than-nominal findings and whether we reproduce each."""
+def findings(
+    ours: dict[str, tuple], theirs: dict[str, tuple], ratios: dict | None = None
+) -> list[dict]:
+    """The thesis's better/worse-than-nominal findings and our verdict on each.
+
+    ``ratios`` maps a controller name to ``{kpi: Interval}`` of its paired ratios to passive
+    over seeds; without it each ratio is the single run's.
+    """
     out = []
     if "Nominal" not in ours:
         return out
@@ -63,16 +80,21 @@ def findings(ours: dict[str, tuple], theirs: dict[str, tuple]) -> list[dict]:
         for key in FINDING_KEYS:
             j = COLUMNS.index(key)
             thesis_better = theirs[label][j] < theirs["Nominal"][j]
-            ours_better = ours[label][j] < ours["Nominal"][j]
+            single = ours[label][j] / ours["Nominal"][j]
+            ratio = (ratios or {}).get(ROW_CONTROLLER[label], {}).get(key)
+            ratio = ratio or Interval(single, single, single, 1)
+            found = verdict(thesis_better, ratio)
             out.append(
                 {
                     "controller": label,
                     "kpi": key,
                     "thesis_better": thesis_better,
-                    "ours_better": ours_better,
-                    "agree": thesis_better == ours_better,
+                    "ours_better": ratio.mean < 1.0,
+                    "verdict": found,
+                    "agree": found == REPRODUCED,
                     "thesis_ratio": theirs[label][j] / theirs["Nominal"][j],
-                    "ours_ratio": ours[label][j] / ours["Nominal"][j],
+                    "ours_ratio": ratio.mean,
+                    "interval": ratio,
                 }
             )
     return out
@@ -91,8 +113,12 @@ def _fmt(v) -> str:
     return f"{v:.4g}"
 
 
-def _section(road: str, speed: float, group: dict[str, dict]) -> tuple[list[str], list[dict]]:
-    lines = [f"## {road}, {speed:g} km/h", ""]
+def _section(
+    road: str, speed: float, group: dict[str, dict], ratios: dict | None = None
+) -> tuple[list[str], list[dict]]:
+    n_seeds = max((r.get("n_seeds", 1) for r in group.values()), default=1)
+    head = f"## {road}, {speed:g} km/h" + (f" ({n_seeds} seeds)" if n_seeds > 1 else "")
+    lines = [head, ""]
     failed = [r for r in group.values() if not _ok(r)]
     for r in failed:
         lines.append(f"- **{r['controller']} failed**: {r['error']}")
@@ -109,7 +135,7 @@ def _section(road: str, speed: float, group: dict[str, dict]) -> tuple[list[str]
         rows.append([c, *(_fmt(group[c][k]) for k in COLUMNS)])
     title = f"thesis Table {thesis[0]}" if thesis else "no thesis table for this road and speed"
     lines += [
-        f"Absolute values ({title}):",
+        f"Absolute values{' (means over seeds)' if n_seeds > 1 else ''} ({title}):",
         "",
         markdown_table(["model", *(LABELS[k] for k in COLUMNS)], rows),
         "",
@@ -117,35 +143,60 @@ def _section(road: str, speed: float, group: dict[str, dict]) -> tuple[list[str]
     norm_rows = []
     thesis_norm = _normalised(thesis[1]) if thesis else {}
     for label, values in _normalised(ours).items():
-        norm_rows.append([label, *map(_fmt, values)])
+        spread = (ratios or {}).get(ROW_CONTROLLER[label], {}) if n_seeds > 1 else {}
+        cells = [
+            _fmt_interval(spread[k]) if k in spread and label != "Nominal" else _fmt(v)
+            for k, v in zip(FINDING_KEYS, values, strict=True)
+        ]
+        norm_rows.append([label, *cells])
         if label in thesis_norm:
             norm_rows.append([f"*{label} (thesis)*", *map(_fmt, thesis_norm[label])])
     if norm_rows:
+        how = " (mean of the paired ratios and its 95 % interval over seeds)" if n_seeds > 1 else ""
         lines += [
-            "Normalised to the passive car:",
+            f"Normalised to the passive car{how}:",
             "",
             markdown_table(["model", *(LABELS[k] for k in FINDING_KEYS)], norm_rows),
             "",
         ]
-    found = findings(ours, thesis[1]) if thesis else []
+    found = findings(ours, thesis[1], ratios) if thesis else []
     if found:
-        agree = sum(f["agree"] for f in found)
-        lines.append(
-            f"Thesis findings (better/worse than nominal) reproduced: **{agree} of {len(found)}**."
-        )
-        missed = [
-            f"{f['controller']} {LABELS[f['kpi']]} ({'better' if f['thesis_better'] else 'worse'}"
-            f" in the thesis, {f['ours_ratio']:.3f} of nominal here)"
-            for f in found
-            if not f["agree"]
-        ]
-        if missed:
-            lines.append("Not reproduced: " + "; ".join(missed) + ".")
+        lines.append(f"Thesis findings (better/worse than nominal): {_counts(found)}.")
+        for kind in ("contradicted", UNDECIDED):
+            these = [_finding_text(f) for f in found if f["verdict"] == kind]
+            if these:
+                name = (
+                    "Not reproduced"
+                    if kind == "contradicted" and n_seeds == 1
+                    else kind.capitalize()
+                )
+                lines.append(f"{name}: " + "; ".join(these) + ".")
         lines.append("")
     lines += _physical_checks(group)
     for f in found:
         f.update(road=road, speed_kmh=speed)
     return lines, found
+
+
+def _finding_text(f: dict) -> str:
+    side = "better" if f["thesis_better"] else "worse"
+    ratio = _fmt_interval(f["interval"])
+    return f"{f['controller']} {LABELS[f['kpi']]} ({side} in the thesis, {ratio} of nominal here)"
+
+
+def _fmt_interval(iv: Interval) -> str:
+    if iv.n <= 1:
+        return f"{iv.mean:.3f}"
+    return f"{iv.mean:.3f} [{iv.low:.3f}, {iv.high:.3f}]"
+
+
+def _counts(found: list[dict]) -> str:
+    """ "**R of T** reproduced", and, if any, how many contradicted and undecided."""
+    n = {k: sum(f["verdict"] == k for f in found) for k in (REPRODUCED, "contradicted", UNDECIDED)}
+    text = f"reproduced **{n[REPRODUCED]} of {len(found)}**"
+    if n[UNDECIDED] or any(f["interval"].n > 1 for f in found):
+        text += f", contradicted {n['contradicted']}, undecided {n[UNDECIDED]}"
+    return text
 
 
 def _physical_checks(group: dict[str, dict]) -> list[str]:
@@ -203,16 +254,21 @@ DISCUSSION = """## Where and why we differ
 
 
 def render_summary(rows: list[dict], settings, extra: dict) -> str:
-    """The markdown report of a comparison."""
-    groups = _groups(rows)
+    """The markdown report of a comparison (rows of every seed; tables of their means)."""
+    from unsprung.study.columns import CORNER_KEYS, KPI_KEYS, RUN_KEYS
+
+    ratios = paired_ratios(rows, FINDING_KEYS)
+    means = seed_means(rows, (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS))
+    groups = _groups(means)
     sections, found = [], []
     for (road, speed), group in groups.items():
-        lines, f = _section(road, speed, group)
+        per = {c: ratios.get((road, speed, c), {}) for c in group}
+        lines, f = _section(road, speed, group, per)
         sections += lines
         found += f
     wall = extra.get("wall_time_s", float("nan"))
     steps = extra.get("sim_steps", 0)
-    agree = sum(f["agree"] for f in found)
+    seeds = max((r.get("n_seeds", 1) for r in means), default=1)
     head = [
         "# Full-car comparison",
         "",
@@ -223,8 +279,14 @@ def render_summary(rows: list[dict], settings, extra: dict) -> str:
         f"{len(rows)} runs ({sum(r['status'] != 'ok' for r in rows)} failed),"
         f" {steps} simulation steps in {wall:.1f} s ({steps / wall if wall else 0:.0f} steps/s).",
         "",
-        f"**Thesis findings reproduced: {agree} of {len(found)}** (each controller's"
-        " better/worse than nominal, per KPI a_peak, VDV_v, VDV_ms, σ_Fz, over the tables below).",
+        f"Thesis findings: {_counts(found)} (each controller's better/worse than nominal,"
+        " per KPI a_peak, VDV_v, VDV_ms, σ_Fz, over the tables below"
+        + (
+            f"; over {seeds} road seeds, paired: reproduced or contradicted when the 95 %"
+            " interval of the ratio to passive excludes 1, undecided when it includes 1)."
+            if seeds > 1
+            else ")."
+        ),
         "",
     ]
     if found:
