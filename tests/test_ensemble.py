@@ -100,3 +100,56 @@ def test_bad_seed_count_is_one_line(capsys):
     assert main(["compare", "--seeds", "0"]) == 2
     err = capsys.readouterr().err
     assert "--seeds must be in [1, 100]" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_calibration_changes_roads_and_car_as_its_file_says(tmp_path, monkeypatch):
+    import json
+
+    import unsprung.study.compare as compare
+    from unsprung.car.config import SimConfig
+    from unsprung.car.simulate import Case, simulate_cases
+    from unsprung.road.variant import RoadVariant
+
+    road = tmp_path / "rough.toml"
+    road.write_text(
+        'name = "rough"\ndescription = "20 m"\nlength_m = 20.0\nwidth_m = 4.0\nseed = 7\n'
+        "lead_in_m = 10.0\ntaper_m = 2.0\nrun_out_m = 6.0\n"
+        "[surface.roughness]\nA_m3 = 3.0e-5\nn = 2.5\nband_cpm = [0.1, 20.0]\n"
+    )
+    cal = {
+        "psd_convention": "two-sided-cpm",
+        "road": {"surface.roughness.band_cpm": [0.2, 20.0], "surface.features.*.spacing_m": 1.5},
+        "vehicle": {"m_u": 40.0},
+        "tyre": "rigid",
+    }
+    monkeypatch.setattr(compare, "calibration", lambda name: cal if name else {})
+    out = tmp_path / "out"
+    settings = compare.CompareSettings(
+        roads=[str(road)], speeds=[60.0], controllers=["passive"], out=out, rrd=False,
+        jobs=1, calibration="thesis",
+    )  # fmt: skip
+    (row,) = compare.run_compare(settings).rows
+    # the same run built by hand: the road with the applicable changes (no features here, so
+    # no spacing), 40 kg corners, the rigid tyre
+    variant = RoadVariant(str(road), None, 1.0, "two-sided-cpm",
+                          (("surface.roughness.band_cpm", (0.2, 20.0)),))  # fmt: skip
+    (alone,) = simulate_cases(
+        [Case(variant.load(), 60.0, "passive")], "iwm", SimConfig(tyre="rigid"),
+        vehicle_params={"m_u": 40.0},
+    )  # fmt: skip
+    assert row["vdv_v"] == pytest.approx(alone.kpis["vdv_v"], rel=1e-9)
+    plain = compare.run_compare(
+        compare.CompareSettings(**{**settings.__dict__, "calibration": None, "out": tmp_path / "p"})
+    ).rows[0]
+    assert abs(plain["vdv_v"] / row["vdv_v"] - 1) > 0.01
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["settings"]["calibration"]["vehicle"] == {"m_u": 40.0}
+    assert "calibration thesis" in (out / "summary.md").read_text()
+
+
+def test_an_unknown_calibration_is_refused():
+    from unsprung.errors import InputError
+    from unsprung.study.compare import calibration
+
+    with pytest.raises(InputError, match="unknown calibration 'best'"):
+        calibration("best")

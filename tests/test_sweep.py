@@ -319,3 +319,27 @@ def test_resume_after_an_interrupt_gives_the_uninterrupted_table(tmp_path):
     # the rows from before the interrupt were kept, not run again
     before = {r["run_id"]: r["wall_time_s"] for r in partial}
     assert all(r["wall_time_s"] == before[r["run_id"]] for r in resumed if r["run_id"] in before)
+
+
+def test_axes_blocks_are_a_union_of_factorials_one_unknown_at_a_time(tmp_path):
+    (tmp_path / "short_c.toml").write_text(ROAD)
+    spec = tmp_path / "gap.toml"
+    spec.write_text(
+        '[base]\nroad = "short_c.toml"\ncontroller = "passive"\n'
+        "[[axes]]\nspeed_kmh = [10, 60]\n"
+        "[[axes]]\nspeed_kmh = [10, 60]\nm_u = [40, 100]\n"
+        "[[axes]]\nspeed_kmh = [60]\ntyre = ['rigid', 'enveloping']\n"
+    )
+    sweep = read_sweep(spec)
+    combos = [(r["speed_kmh"], r["m_u"], r["tyre"]) for r in sweep.runs]
+    # the baseline once per speed; the 60 km/h enveloping run of block 3 is the baseline
+    assert combos == [
+        (10, None, "enveloping"),
+        (60, None, "enveloping"),
+        (10, 40, "enveloping"),
+        (10, 100, "enveloping"),
+        (60, 40, "enveloping"),
+        (60, 100, "enveloping"),
+        (60, None, "rigid"),
+    ]
+    assert sweep.axes == ("speed_kmh", "m_u", "tyre")

@@ -38,6 +38,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         " on the same ones; ratios to passive as mean and 95 %% interval (default: the file's"
         " seed only; recordings of the first seed)",
     )
+    p.add_argument(
+        "--calibration",
+        choices=("thesis",),
+        help="thesis: the roads' and car's unknowns set as the thesis-gap study chose them from"
+        " passive runs only (docs/study-thesis-gap.md)",
+    )
     p.add_argument("--out", default="results", metavar="DIR", help="output directory")
     p.add_argument("--no-rrd", action="store_true", help="do not write rerun recordings")
     add_jobs_option(p)
@@ -58,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
         rrd=not args.no_rrd,
         jobs=args.jobs,
         seeds=args.seeds,
+        calibration=args.calibration,
     )
     result = run_compare(settings, terminal_progress())
     failed = [r for r in result.rows if r["status"] != "ok"]

@@ -127,6 +127,23 @@ class RoadVariant:
         return self.spec().name
 
 
+def applicable(road: str, overrides) -> tuple:
+    """The ``(path, value)`` overrides whose field the road file has (a corrugation spacing
+    applies to a corrugation road, not to one without features); CRG roads have none."""
+    path = resolve_road(road)
+    if path.suffix.lower() == ".crg":
+        return ()
+    data = tomllib.loads(fileio.read_text(path, "road file"))
+    out = []
+    for key, value in overrides:
+        try:
+            _set_path(copy.deepcopy(data), key, value, path)
+        except InputError:
+            continue
+        out.append((key, tuple(value) if isinstance(value, list) else value))
+    return tuple(out)
+
+
 def scaled(road: Road, factor: float) -> Road:
     """The same road with every height times ``factor`` (its cache key says so)."""
     return Road(

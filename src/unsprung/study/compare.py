@@ -62,6 +62,7 @@ class CompareSettings:
     config: SimConfig = field(default_factory=SimConfig)
     jobs: int | None = None  # worker processes; None: one per CPU
     seeds: int | None = None  # random-layer seeds per road; None: each road file's own
+    calibration: str | None = None  # a named set-up of the roads and car (CALIBRATIONS)
 
 
 @dataclass
@@ -98,8 +99,9 @@ def validate(settings: CompareSettings) -> list:
         isinstance(seeds, bool) or not isinstance(seeds, int) or not 1 <= seeds <= MAX_SEEDS
     ):
         raise InputError(f"seeds must be a whole number in [1, {MAX_SEEDS}], got {seeds!r}")
-    # a named variant, or a model file that has every part
-    _, info = build_car(None, settings.vehicle)
+    # a named variant, or a model file that has every part (with the calibration's changes)
+    cal = calibration(settings.calibration)
+    _, info = build_car(None, settings.vehicle, params=cal.get("vehicle") or None)
     roads = [load_road(name) for name in settings.roads]
     for road in roads:
         check_road_fits(road, info)  # wide enough, and a run-up before the scored section
@@ -176,6 +178,8 @@ def _write_tables(
             "speeds_kmh": list(settings.speeds),
             "controllers": [r for r in dict.fromkeys(r["controller"] for r in rows)],
             "vehicle": settings.vehicle,
+            "seeds": settings.seeds,
+            "calibration": calibration(settings.calibration) or None,
             "recordings": settings.rrd,
             "sim_config": asdict(settings.config),
         },
@@ -193,6 +197,7 @@ class RoadRun:
     variant: object  # unsprung.road.variant.RoadVariant
     seed: int | None
     record: bool
+    index: int = 0  # which of the road's seeds: 0 is the file's own
 
 
 @dataclass(frozen=True)
@@ -204,21 +209,49 @@ class Task:
     cost: float  # relative cost, for scheduling the longest first
 
 
+#: Named calibrations: ``compare --calibration NAME`` reads ``unsprung/data/NAME_calibration.json``.
+CALIBRATIONS = ("thesis",)
+
+
+def calibration(name: str | None) -> dict:
+    """The road and car changes of a calibration (empty for None).
+
+    ``thesis`` is the setting chosen by the thesis-gap study from passive runs only
+    (docs/study-thesis-gap.md): ``psd_convention``, ``road`` (TOML overrides, each applied to
+    the roads that have the field), ``vehicle`` (parameters) and ``tyre``.
+    """
+    if name is None:
+        return {}
+    if name not in CALIBRATIONS:
+        raise InputError(f"unknown calibration {name!r}; choose one of: {', '.join(CALIBRATIONS)}")
+    import json
+    from importlib import resources
+
+    text = resources.files("unsprung.data").joinpath(f"{name}_calibration.json").read_text()
+    return json.loads(text)
+
+
 def road_runs(settings: CompareSettings) -> list[RoadRun]:
     """Every road realisation: each road's own seed, or ``settings.seeds`` seeds from it
     (the file's seed, +1, +2 …); a road without a random layer (CRG) runs once. Only the
     first seed of each road is recorded."""
-    from unsprung.road.variant import RoadVariant
+    from unsprung.road.variant import applicable
 
+    cal = calibration(settings.calibration)
     out = []
     for name in settings.roads:
         spec = RoadVariant(str(name)).spec()
         random = spec.roughness is not None
         n = settings.seeds if (settings.seeds and random) else 1
+        changes = {}
+        if cal:
+            changes["overrides"] = applicable(str(name), tuple(cal.get("road", {}).items()))
+            if random:
+                changes["psd_convention"] = cal.get("psd_convention", "one-sided-cpm")
         for k in range(n):
             seed = spec.seed + k if random else None
-            variant = RoadVariant(str(name), seed if settings.seeds and random else None)
-            out.append(RoadRun(variant, seed, record=k == 0))
+            chosen = seed if settings.seeds and random else None
+            out.append(RoadRun(RoadVariant(str(name), chosen, **changes), seed, k == 0, k))
     return out
 
 
@@ -254,7 +287,8 @@ def run_task(task: Task, controllers, vehicle, config, runs_dir, progress=None, 
     roads = [loaded.get(r.variant) or _load(r.variant) for r in task.roads]
     cases = [Case(road, task.speed_kmh, c) for road in roads for c in controllers]
     meta = [r for r in task.roads for _ in controllers]
-    runs = simulate_cases(cases, vehicle, config, progress)
+    vehicle, params = vehicle if isinstance(vehicle, tuple) else (vehicle, None)
+    runs = simulate_cases(cases, vehicle, config, progress, vehicle_params=params)
     rows, crossovers, steps = [], {}, 0
     for run, case, rr in zip(runs, cases, meta, strict=True):
         steps += run.trace.t.size
@@ -321,7 +355,10 @@ def run_compare(
         if progress:
             progress(f"{_task_label(task)} done", done / total)
 
-    args = (settings.controllers, settings.vehicle, settings.config, runs_dir)
+    cal = calibration(settings.calibration)
+    vehicle = (settings.vehicle, cal.get("vehicle") or None)
+    config = replace(settings.config, tyre=cal["tyre"]) if "tyre" in cal else settings.config
+    args = (settings.controllers, vehicle, config, runs_dir)
     if jobs == 1:
         for task in tasks:
 
@@ -332,9 +369,9 @@ def run_compare(
             merge(task, run_task(task, *args, progress=report, loaded=loaded))
     else:
         # one MuJoCo thread per worker process: the workers are the parallelism
-        config = replace(settings.config, nthread=1)
+        config = replace(config, nthread=1)
         engine_tasks = [
-            EngineTask(run_task, (task, settings.controllers, settings.vehicle, config, runs_dir),
+            EngineTask(run_task, (task, settings.controllers, vehicle, config, runs_dir),
                        _task_label(task), task.cost)
             for task in tasks
         ]  # fmt: skip
@@ -352,9 +389,9 @@ def run_compare(
 
 def _task_label(task: Task) -> str:
     names = list(dict.fromkeys(Path(r.variant.road).stem for r in task.roads))
-    seeds = len(task.roads) // max(1, len(names))
-    what = ", ".join(names) + (f" ({seeds} seeds each)" if seeds > 1 else "")
-    return f"{task.speed_kmh:g} km/h on {what}"
+    index = sorted({r.index for r in task.roads})
+    seeds = f" (seed +{', +'.join(map(str, index))})" if index != [0] else ""
+    return f"{task.speed_kmh:g} km/h on {', '.join(names)}{seeds}"
 
 
 def _json_crossovers(table) -> list[list[float | None]]:
@@ -371,7 +408,6 @@ def _record(run, road, runs_dir: Path) -> None:
 def terminal_progress(stream=sys.stderr) -> Callable[[str, float], None]:
     """A progress bar on a terminal, plain lines otherwise."""
     tty = stream.isatty()
-    last = {"label": None}
 
     def show(label: str, frac: float) -> None:
         if tty:
@@ -379,8 +415,7 @@ def terminal_progress(stream=sys.stderr) -> Callable[[str, float], None]:
             print(f"\r{label:52s} [{bar:30s}] {frac:6.1%}", end="", file=stream, flush=True)
             if label.endswith("done"):
                 print(file=stream, flush=True)
-        elif label.endswith("done") and label != last["label"]:
+        elif label.endswith("done"):  # a line per batch, whatever its label
             print(f"{label} ({frac:.0%} of all)", file=stream, flush=True)
-            last["label"] = label
 
     return show

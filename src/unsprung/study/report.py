@@ -275,7 +275,13 @@ def render_summary(rows: list[dict], settings, extra: dict) -> str:
         f"Roads: {', '.join(dict.fromkeys(r['road'] for r in rows))};"
         f" speeds {', '.join(f'{s:g}' for s in settings.speeds)} km/h;"
         f" controllers {', '.join(dict.fromkeys(r['controller'] for r in rows))};"
-        f" vehicle {settings.vehicle}.",
+        f" vehicle {settings.vehicle}"
+        + (
+            f"; calibration {settings.calibration} (docs/study-thesis-gap.md: chosen from passive"
+            " runs only, so the controllers' findings below are predictions)."
+            if getattr(settings, "calibration", None)
+            else "."
+        ),
         f"{len(rows)} runs ({sum(r['status'] != 'ok' for r in rows)} failed),"
         f" {steps} simulation steps in {wall:.1f} s ({steps / wall if wall else 0:.0f} steps/s).",
         "",

@@ -15,6 +15,9 @@ A spec (``unsprung sweep SPEC.toml``)::
     seed = [1, 2, 3]
     c_a = [400, 800]
 
+    # or several blocks, [[axes]] … [[axes]]: the runs are the union of their factorials
+    # (one unknown at a time, say); a field a block leaves out keeps the base's value
+
     [sample]                # optional: a Latin hypercube over ranges, crossed with [axes]
     samples = 16
     seed = 0
@@ -114,19 +117,21 @@ def parse_sweep(data: dict, path: Path) -> Sweep:
     head = _table(data, "sweep", path)
     name, batch_size = _head(head, path)
     base = _table(data, "base", path)
-    axes = _table(data, "axes", path)
+    blocks = data.get("axes", {})
+    blocks = blocks if isinstance(blocks, list) else [blocks]
     sample = _table(data, "sample", path)
     for key in base:
         check_field(path, f"base.{key}", key)
-    grid = _axes(axes, path)
+    grids = [_axes(_table({"axes": b}, "axes", path), path) for b in blocks]
     sampled = _samples(sample, path)
-    missing = [k for k, v in FIELDS.items() if v is REQUIRED and k not in base and k not in grid]
-    missing = [k for k in missing if k not in sampled[0]]
-    if missing:
-        raise InputError(f"{path}: base.{missing[0]} is required (or an axis of it)")
-    runs = _expand(base, grid, sampled, path)
+    for grid in grids:
+        missing = [k for k, v in FIELDS.items() if v is REQUIRED and k not in base]
+        missing = [k for k in missing if k not in grid and k not in sampled[0]]
+        if missing:
+            raise InputError(f"{path}: base.{missing[0]} is required (or an axis of it)")
+    axis_names = tuple(dict.fromkeys([k for g in grids for k in g] + list(sampled[0])))
+    runs = _expand(base, grids, sampled, path)
     _check_runs(runs, path)
-    axis_names = tuple(dict.fromkeys([*grid, *sampled[0]]))
     digest = run_id({"runs": [run_id(r) for r in runs]})
     return Sweep(name or path.stem, path, axis_names, tuple(runs), batch_size, digest)
 
@@ -224,18 +229,21 @@ def _lhs(ranges: dict[str, tuple[float, float]], n: int, seed: int) -> list[dict
     ]
 
 
-def _expand(base: dict, grid: dict, sampled, path: Path) -> list[dict]:
+def _expand(base: dict, grids: list[dict], sampled, path: Path) -> list[dict]:
+    """The union of each axes block's factorial (× the samples), without repeats."""
     ranges, n, seed = sampled
-    combos = itertools.product(*grid.values())
     samples = _lhs(ranges, n, seed) if ranges else [{}]
-    total = math.prod(len(v) for v in grid.values()) * len(samples)
+    total = sum(math.prod(len(v) for v in g.values()) for g in grids) * len(samples)
     if total > MAX_RUNS:
         raise InputError(f"{path}: {total} runs, more than the {MAX_RUNS} a sweep allows")
+    # every run has every field: what a block leaves out is the base's or unchanged (None)
+    extra = [k for k in (*base, *(k for g in grids for k in g), *ranges) if k not in FIELDS]
+    start = {**FIELDS, **dict.fromkeys(extra), **base}
     runs, seen = [], set()
-    for combo in combos:
+    combos = ((g, combo) for g in grids for combo in itertools.product(*g.values()))
+    for grid, combo in combos:
         for s in samples:
-            run = {k: v for k, v in FIELDS.items()}
-            run.update(base)
+            run = dict(start)
             run.update(zip(grid, combo, strict=True))
             run.update(s)
             run = _applicable(run)
