@@ -343,3 +343,36 @@ def test_axes_blocks_are_a_union_of_factorials_one_unknown_at_a_time(tmp_path):
         (60, None, "rigid"),
     ]
     assert sweep.axes == ("speed_kmh", "m_u", "tyre")
+
+
+def _square_or_fail(x):
+    if x == 3:
+        raise ValueError("three")
+    return x * x
+
+
+def test_a_task_that_raises_is_returned_and_the_others_complete():
+    from unsprung.study.engine import Task, cluster, run_tasks
+
+    got = {}
+    tasks = [Task(_square_or_fail, (x,), f"x={x}", cost=x) for x in range(5)]
+    with cluster(workers=1) as client:
+        failed = run_tasks(client, tasks, lambda t, r: got.__setitem__(t.label, r))
+    assert got == {"x=0": 0, "x=1": 1, "x=2": 4, "x=4": 16}
+    assert [(t.label, str(e)) for t, e in failed] == [("x=3", "three")]
+
+
+def test_progress_off_a_terminal_is_a_line_per_tenth_naming_the_work():
+    import io
+
+    from unsprung.study.progress import Progress
+
+    stream = io.StringIO()
+    bar = Progress(40, "runs", stream=stream)
+    for i in range(20):
+        bar.update(2, f"batch {i}")
+    lines = stream.getvalue().splitlines()
+    # 40 runs in steps of 2: a line at each 10 % (every 4 runs), the last at 100 %
+    assert len(lines) == 10
+    assert lines[0].startswith("4/40 runs (10%)") and lines[0].endswith("batch 1")
+    assert lines[-1].startswith("40/40 runs (100%)")

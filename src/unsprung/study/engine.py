@@ -71,7 +71,7 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
             n_workers=n,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",  # any free port: no clash with another cluster
             silence_logs=logging.CRITICAL,  # task errors come back through the futures
         ) as local,
         Client(local) as client,
