@@ -146,7 +146,57 @@ def _kpi_means(cells: dict, baseline: dict) -> dict:
     return out
 
 
-def thesis_gap(rows: list[dict]) -> None:
+def _moves(cells: dict, baseline: dict) -> list[str]:
+    """Per unknown, the largest change of each KPI (geometric mean over the 8 scenarios)."""
+    base = _kpi_means(baseline, baseline)
+    out = []
+    for key, (name, _) in UNKNOWNS.items():
+        levels = {lv: c for (k, lv), c in cells.items() if k == key}
+        if not levels:
+            continue
+        parts = []
+        for k in KPIS:
+            factors = {lv: _kpi_means(c, baseline)[k] / base[k] for lv, c in levels.items()}
+            lv = max(factors, key=lambda v: abs(math.log(factors[v])))
+            parts.append(f"{LABEL[k]} ×{factors[lv]:.2f} (at {lv})")
+        out.append(f"- **{name}**: " + ", ".join(parts) + ".")
+    return out
+
+
+def _calibrated(results: Path, baseline: dict) -> list[str]:
+    """The calibrated comparison's passive E and its findings line (``compare --calibration
+    thesis`` written to ``results``)."""
+    import csv
+
+    rows = [
+        r for r in csv.DictReader((results / "kpis.csv").open()) if r["controller"] == "passive"
+    ]
+    acc: dict = {}
+    for r in rows:
+        scen = (r["road"], int(round(float(r["speed_kmh"]))))
+        nominal = full_car_table(*scen)[1]["Nominal"]
+        for k in KPIS:
+            acc.setdefault(scen, {}).setdefault(k, []).append(
+                float(r[k]) / nominal[COLUMNS.index(k)]
+            )
+    cells = {s: {k: float(np.mean(v)) for k, v in d.items()} for s, d in acc.items()}
+    summary = (results / "summary.md").read_text().splitlines()
+    found = next((ln for ln in summary if ln.startswith("Thesis findings:")), "")
+    means = _kpi_means(cells, baseline)
+    return [
+        f"Run under the calibration (`unsprung compare --calibration thesis`, {results.name}):"
+        f" passive E = {_error(cells, baseline):.3f}; geometric means ours/thesis "
+        + ", ".join(f"{LABEL[k]} {v:.2f}" for k, v in means.items())
+        + ".",
+        "",
+        "The controllers' findings under it, predictions the calibration was not fitted to: "
+        + found.removeprefix("Thesis findings: ").split(" (each")[0]
+        + " of the thesis's better/worse-than-passive findings.",
+        "",
+    ]
+
+
+def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
     cells = _gap_cells(rows)
     baseline = cells.pop(None)
     scenarios = sorted(baseline, key=lambda s: (list(SHORT).index(s[0]), s[1]))
@@ -215,6 +265,14 @@ def thesis_gap(rows: list[dict]) -> None:
         f" Chosen: **{chosen}** (written to `src/unsprung/data/thesis_calibration.json`). The"
         " unknowns were varied one at a time, so the combination's own E is measured by"
         " running it, not assumed: see the comparison under the calibration.",
+        "",
+        *(_calibrated(calibrated, baseline) if calibrated else []),
+        "## What moves what",
+        "",
+        "The largest change each unknown makes to each KPI (geometric mean over the 8"
+        " scenarios, against our defaults):",
+        "",
+        *_moves(cells, baseline),
         "",
         "![ours/thesis per unknown](figures/study-thesis-gap.png)",
         "",
@@ -437,13 +495,19 @@ def main(argv: list[str]) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("study", choices=("thesis-gap", "gain-tradeoff", "iwm-penalty"))
     p.add_argument("--table", type=Path, help="runs.parquet (default results/sweep_<spec>/)")
+    p.add_argument(
+        "--calibrated",
+        type=Path,
+        help="thesis-gap: the output directory of `compare --calibration thesis`, to quote",
+    )
     args = p.parse_args(argv)
     stem = args.study.replace("-", "_")
     rows = load(args.table or ROOT / "results" / f"sweep_{stem}" / "runs.parquet")
     FIGURES.mkdir(parents=True, exist_ok=True)
-    {"thesis-gap": thesis_gap, "gain-tradeoff": gain_tradeoff, "iwm-penalty": iwm_penalty}[
-        args.study
-    ](rows)
+    if args.study == "thesis-gap":
+        thesis_gap(rows, args.calibrated)
+    else:
+        {"gain-tradeoff": gain_tradeoff, "iwm-penalty": iwm_penalty}[args.study](rows)
     print(f"wrote docs/study-{args.study}.md")
     return 0
 

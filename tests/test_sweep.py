@@ -376,3 +376,27 @@ def test_progress_off_a_terminal_is_a_line_per_tenth_naming_the_work():
     assert len(lines) == 10
     assert lines[0].startswith("4/40 runs (10%)") and lines[0].endswith("batch 1")
     assert lines[-1].startswith("40/40 runs (100%)")
+
+
+def test_the_table_keeps_a_failed_runs_missing_counts(tmp_path):
+    from unsprung.study.runtable import RunTable
+
+    table = RunTable(tmp_path, ["run_id", "stop_hits", "c_a", "band", "status"])
+    table.add(
+        [
+            {"run_id": "a", "stop_hits": 3, "c_a": None, "band": [0.1, 20.0], "status": "ok"},
+            {
+                "run_id": "b",
+                "stop_hits": float("nan"),
+                "c_a": 800,
+                "band": None,
+                "status": "failed",
+            },
+        ]
+    )
+    table.write()
+    rows = _table(tmp_path)
+    assert [r["stop_hits"] for r in rows] == [3, None]
+    assert [r["c_a"] for r in rows] == [None, 800] and rows[0]["band"] == "[0.1, 20.0]"
+    back = RunTable(tmp_path, table.columns)
+    assert back.load() == 2 and back.rows["b"]["status"] == "failed"

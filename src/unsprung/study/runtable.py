@@ -93,6 +93,8 @@ def arrow_table(rows: list[dict], columns: list[str]):
         kind = _kind(values)
         if kind == "float":
             values = [math.nan if v is None else float(v) for v in values]
+        elif kind == "int":  # a failed run's count is NaN: missing, in an integer column
+            values = [None if isinstance(v, float) else v for v in values]
         elif kind == "str":
             values = [None if v is None else _text(v) for v in values]
         arrays.append(pa.array(values, type=types[kind]))
