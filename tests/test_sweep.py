@@ -9,6 +9,7 @@ a car), so a run takes well under a second and a test's time goes into the clust
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -400,3 +401,20 @@ def test_the_table_keeps_a_failed_runs_missing_counts(tmp_path):
     assert [r["c_a"] for r in rows] == [None, 800] and rows[0]["band"] == "[0.1, 20.0]"
     back = RunTable(tmp_path, table.columns)
     assert back.load() == 2 and back.rows["b"]["status"] == "failed"
+
+
+def test_a_run_that_cannot_start_fails_alone_and_its_batch_mates_run(tmp_path):
+    from unsprung.study.batch import run_batch
+
+    spec = _spec(tmp_path, 'controller = ["passive", "frs"]\nc_a = [800, 3000]')
+    runs = [dict(r) for r in read_sweep(spec).runs]  # passive, FRS at 800 and at 3000 N·s/m
+    broken = dict(runs[0], seed=8, **{"road.surface.iso8608.class": "Z"})
+    rows = run_batch([*runs, broken], str(spec))
+    status = [(r["controller"], r["c_a"], r["status"]) for r in rows]
+    assert status == [("passive", None, "ok"), ("frs", 800, "ok"), ("frs", 3000, "failed"),
+                      ("passive", None, "failed")]  # fmt: skip
+    # FRS's crossovers come from the corner's quarter car under UNS, whose negative hub
+    # damping makes that loop unstable at 3000 N·s/m: the law cannot be designed
+    assert "unstable" in rows[2]["error"] and "controller 'frs'" in rows[2]["error"]
+    assert "surface.iso8608.class" in rows[3]["error"] and math.isnan(rows[3]["vdv_v"])
+    assert rows[0]["vdv_v"] > 0 and rows[1]["vdv_v"] > 0

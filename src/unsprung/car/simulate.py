@@ -47,7 +47,8 @@ from unsprung.errors import InputError
 ControllerSpec = str | tuple[str, dict] | Callable
 
 
-def _build_controllers(specs: Sequence[ControllerSpec], info: CarInfo) -> list[Controller]:
+def build_controllers(specs: Sequence[ControllerSpec], info: CarInfo) -> list[Controller]:
+    """The controllers of ``specs`` for the car ``info`` (raises what the laws raise)."""
     corners = info.quarter_cars()
     out = []
     for spec in specs:
@@ -127,7 +128,7 @@ def simulate_cases(
     for kind in kinds:
         members = [i for i in order if keys[i] == kind]
         spec = cases[members[0]].controller
-        (ctrl,) = _build_controllers([spec], info)
+        (ctrl,) = build_controllers([spec], info)
         groups.append(ControllerGroup(ctrl, slice(start, start + len(members))))
         start += len(members)
     n_control = int(plant.n_control.max())

@@ -218,6 +218,10 @@ def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
         overtravel_max_m=overtravel,
         wall_time_s=run.wall_time_s,
     )
+    # how long a mixed law spends in each governing model (share of corner-time)
+    for mode in ("SH", "UNS"):
+        index = tr.mode_names.index(mode) if mode in tr.mode_names else -1
+        out[f"{mode.lower()}_share"] = float(np.mean(tr.mode[sl] == index)) if index >= 0 else 0.0
     for c, s, e, lo in zip(
         CORNERS, sig.per_wheel, eff.per_wheel, tr.liftoff[sl].mean(axis=0), strict=True
     ):

@@ -104,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
         "saturation": "–",
         "stop_hits": "",
         "overtravel_max_m": "m",
+        "sh_share": "– (share of the time in Skyhook)",
+        "uns_share": "– (share of the time in UNS)",
         **{f"liftoff_{c}": "– (share of the time)" for c in ("fl", "fr", "rl", "rr")},
     }
     # the comparison's KPI and run columns (one list to keep), then each wheel's lift-off

@@ -29,6 +29,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--workers", type=worker_count, metavar="N", help="local cluster's worker processes"
     )
     p.add_argument("--resume", action="store_true", help="run only the rows OUT is missing")
+    p.add_argument(
+        "--retry-failed",
+        action="store_true",
+        help="with --resume: run the failed rows again too",
+    )
     p.set_defaults(func=run)
 
 
@@ -41,7 +46,12 @@ def run(args: argparse.Namespace) -> int:
     print(f"{sweep.name}: {len(sweep.runs)} runs", file=sys.stderr)
     try:
         result = run_sweep(
-            sweep, out, scheduler=args.scheduler, workers=args.workers, resume=args.resume
+            sweep,
+            out,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            resume=args.resume,
+            retry_failed=args.retry_failed,
         )
     except KeyboardInterrupt:
         print(f"unsprung: interrupted; {out}/runs.parquet holds every finished run, --resume"

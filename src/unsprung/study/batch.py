@@ -41,34 +41,83 @@ def run_batch(
 
     Returns one row per run, in order: ``run_id``, the run's fields, ``road_seed`` (the
     seed the random layer was built with), ``status`` (``ok`` / ``failed``), ``error``,
-    then every KPI. A batch that cannot start (a road that does not fit the car, say)
-    returns every row as failed with the reason; one car's failure fails only its row.
+    then every KPI. A run that cannot start — its road cannot be built as asked, its law
+    is unstable at its gain — fails alone with the reason, before the others run; a car
+    that fails while running fails only its row; a batch that cannot start at all (the car
+    does not fit a road) fails every row with the reason.
     """
     from unsprung.car.config import SimConfig
     from unsprung.car.simulate import Case, simulate_cases
-    from unsprung.study.sweepspec import controller_params, road_variant, run_id, vehicle_params
+    from unsprung.study.sweepspec import controller_params, run_id, vehicle_params
 
     first = runs[0]
     wall = time.perf_counter()
+    errors: dict[int, str] = {}
     try:
         cfg = SimConfig(tyre=first["tyre"], nthread=nthread).at_timestep(first["timestep"])
-        where = Path(spec_path) if spec_path else None
-        variants = [road_variant(r, where) for r in runs]
-        roads = [_road(v) for v in variants]
-        cases = [
-            Case(road, r["speed_kmh"], controller_params(r))
-            for road, r in zip(roads, runs, strict=True)
-        ]
-        results = simulate_cases(cases, first["vehicle"], cfg, vehicle_params=vehicle_params(first))
+        roads = _roads(runs, spec_path, errors)
+        _check_laws(runs, first, errors)
+        live = [i for i in range(len(runs)) if i not in errors]
+        cases = [Case(roads[i][1], runs[i]["speed_kmh"], controller_params(runs[i])) for i in live]
+        params = vehicle_params(first)
+        results = (
+            simulate_cases(cases, first["vehicle"], cfg, vehicle_params=params) if cases else []
+        )
     except (InputError, SimulationError) as exc:
         return [_row(r, run_id(r), None, None, str(exc)) for r in runs]
     wall = time.perf_counter() - wall
+    done = dict(zip(live, results, strict=True))
     rows = []
-    for r, v, road, run in zip(runs, variants, roads, results, strict=True):
-        run.kpis["wall_time_s"] = wall / len(runs)
+    for i, r in enumerate(runs):
+        if i in errors:
+            rows.append(_row(r, run_id(r), None, None, errors[i]))
+            continue
+        run, (variant, road) = done[i], roads[i]
+        run.kpis["wall_time_s"] = wall / len(live)
         error = None if run.error is None else str(run.error)
-        rows.append(_row(r, run_id(r), v.spec().seed if road.A_spec else None, run.kpis, error))
+        seed = variant.spec().seed if road.A_spec else None
+        rows.append(_row(r, run_id(r), seed, run.kpis, error))
     return rows
+
+
+def _roads(runs: list[dict], spec_path: str | None, errors: dict) -> list:
+    """``(variant, Road)`` per run (``None`` where it cannot be built: reason in ``errors``)."""
+    from unsprung.study.sweepspec import road_variant
+
+    where = Path(spec_path) if spec_path else None
+    out = []
+    for i, r in enumerate(runs):
+        try:
+            variant = road_variant(r, where)
+            out.append((variant, _road(variant)))
+        except InputError as exc:
+            errors[i] = str(exc)
+            out.append((None, None))
+    return out
+
+
+def _check_laws(runs: list[dict], first: dict, errors: dict) -> None:
+    """Build each distinct law once on the batch's car; a law that cannot be built at its
+    parameters (unstable at its gain, say) fails its runs with the reason."""
+    from unsprung.car.simulate import build_controllers
+    from unsprung.car.vehicle import build_car
+    from unsprung.study.sweepspec import controller_params, vehicle_params
+
+    _, info = build_car(None, first["vehicle"], params=vehicle_params(first) or None)
+    verdicts: dict[str, str | None] = {}
+    for i, r in enumerate(runs):
+        if i in errors:
+            continue
+        spec = controller_params(r)
+        key = repr(spec)
+        if key not in verdicts:
+            try:
+                build_controllers([spec], info)
+                verdicts[key] = None
+            except (ValueError, InputError) as exc:
+                verdicts[key] = f"controller {r['controller']!r}: {exc}"
+        if verdicts[key]:
+            errors[i] = verdicts[key]
 
 
 def _row(run: dict, key: str, seed, kpis: dict | None, error: str | None) -> dict:

@@ -14,6 +14,8 @@ RUN_KEYS = (
     "saturation",
     "stop_hits",
     "overtravel_max_m",
+    "sh_share",
+    "uns_share",
     "sim_time_s",
     "wall_time_s",
 )

@@ -30,6 +30,7 @@ from unsprung.control.registry import get_law
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_json, write_text
 from unsprung.road.variant import RoadVariant
+from unsprung.study.calibration import calibration
 
 # the columns live in study.columns (the report and sweeps read them too); re-exported here
 from unsprung.study.columns import CORNER_KEYS, CSV_COLUMNS, KPI_KEYS, RUN_KEYS
@@ -166,7 +167,10 @@ def _json_value(v):
 def _write_tables(
     settings: CompareSettings, rows: list[dict], extra: dict, changed: set | None = None
 ) -> None:
-    from unsprung.study.report import render_summary, write_figures
+    from unsprung.study.ensemble import seed_means
+    from unsprung.study.figures import write_figures
+    from unsprung.study.html import to_html
+    from unsprung.study.report import render_summary
 
     out = settings.out
     write_text(out / "kpis.csv", _csv_text(rows))
@@ -186,8 +190,11 @@ def _write_tables(
         **extra,
     }
     write_json(out / "results.json", doc)
-    write_text(out / "summary.md", render_summary(rows, settings, extra))
-    write_figures(rows, out, changed)
+    summary = render_summary(rows, settings, extra)
+    write_text(out / "summary.md", summary)
+    write_figures(seed_means(rows, (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS)), out, changed)
+    # after the figures, which it embeds
+    write_text(out / "report.html", to_html(summary, out, "unsprung: full-car comparison"))
 
 
 @dataclass(frozen=True)
@@ -207,28 +214,6 @@ class Task:
     speed_kmh: float
     roads: tuple  # RoadRun
     cost: float  # relative cost, for scheduling the longest first
-
-
-#: Named calibrations: ``compare --calibration NAME`` reads ``unsprung/data/NAME_calibration.json``.
-CALIBRATIONS = ("thesis",)
-
-
-def calibration(name: str | None) -> dict:
-    """The road and car changes of a calibration (empty for None).
-
-    ``thesis`` is the setting chosen by the thesis-gap study from passive runs only
-    (docs/study-thesis-gap.md): ``psd_convention``, ``road`` (TOML overrides, each applied to
-    the roads that have the field), ``vehicle`` (parameters) and ``tyre``.
-    """
-    if name is None:
-        return {}
-    if name not in CALIBRATIONS:
-        raise InputError(f"unknown calibration {name!r}; choose one of: {', '.join(CALIBRATIONS)}")
-    import json
-    from importlib import resources
-
-    text = resources.files("unsprung.data").joinpath(f"{name}_calibration.json").read_text()
-    return json.loads(text)
 
 
 def road_runs(settings: CompareSettings) -> list[RoadRun]:
@@ -339,6 +324,7 @@ def run_compare(
     total = sum(t.cost for t in tasks)
     rows: list[dict] = []
     extra: dict = {"crossovers_hz": {}, "sim_steps": 0, "jobs": jobs, "seeds": settings.seeds}
+    extra["calibration"] = calibration(settings.calibration)
     t0 = time.perf_counter()
     done = 0.0
 
@@ -405,8 +391,9 @@ def _record(run, road, runs_dir: Path) -> None:
     write_recording(run, road, runs_dir / name)
 
 
-def terminal_progress(stream=sys.stderr) -> Callable[[str, float], None]:
-    """A progress bar on a terminal, plain lines otherwise."""
+def terminal_progress(stream=None) -> Callable[[str, float], None]:
+    """A progress bar on a terminal, plain lines otherwise (default ``sys.stderr``)."""
+    stream = stream or sys.stderr
     tty = stream.isatty()
 
     def show(label: str, frac: float) -> None:

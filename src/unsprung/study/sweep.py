@@ -63,6 +63,7 @@ def run_sweep(
     scheduler: str | None = None,
     workers: int | None = None,
     resume: bool = False,
+    retry_failed: bool = False,
     progress: bool = True,
 ) -> SweepResult:
     """Run ``sweep`` into ``out`` (see the module docstring).
@@ -81,6 +82,8 @@ def run_sweep(
     table = RunTable(out, columns(sweep))
     if resume:
         table.load()
+        if retry_failed:  # a failed row is run again (after a fix, say)
+            table.rows = {k: r for k, r in table.rows.items() if r["status"] == "ok"}
     order = [run_id(r) for r in sweep.runs]
     table.keep(order)
     todo = [r for r, key in zip(sweep.runs, order, strict=True) if key not in table.rows]

@@ -1,0 +1,31 @@
+"""Named calibrations of the comparison: the roads' and car's unknowns set as a study chose.
+
+``thesis`` is the setting the thesis-gap study (docs/study-thesis-gap.md) chose from passive
+runs only; ``scripts/study_pages.py thesis-gap`` writes it to
+``unsprung/data/thesis_calibration.json``.
+"""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+
+from unsprung.errors import InputError
+
+#: Named calibrations: ``compare --calibration NAME`` reads ``unsprung/data/NAME_calibration.json``.
+CALIBRATIONS = ("thesis",)
+
+
+def calibration(name: str | None) -> dict:
+    """The road and car changes of a calibration (empty for None).
+
+    ``thesis`` is the setting chosen by the thesis-gap study from passive runs only
+    (docs/study-thesis-gap.md): ``psd_convention``, ``road`` (TOML overrides, each applied to
+    the roads that have the field), ``vehicle`` (parameters) and ``tyre``.
+    """
+    if name is None:
+        return {}
+    if name not in CALIBRATIONS:
+        raise InputError(f"unknown calibration {name!r}; choose one of: {', '.join(CALIBRATIONS)}")
+    text = resources.files("unsprung.data").joinpath(f"{name}_calibration.json").read_text()
+    return json.loads(text)

@@ -1,0 +1,173 @@
+"""The comparison's figures: per road and speed, and one overview of every case.
+
+- ``fig_<road>_<speed>.png``: each controller's KPIs relative to passive (bars) with the
+  thesis's (black marks), like thesis Figs. 6.1–6.8, and below them the absolute values
+  with units, ours against the thesis's;
+- ``fig_overview.png``: a heat map of the KPI ratios to passive, scenarios × controllers,
+  for each KPI, ours beside the thesis's.
+
+All at 150 dpi, written atomically; with seeds, of the means over seeds.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+
+from unsprung.fileio import write_bytes
+from unsprung.study.report import (
+    FINDING_KEYS,
+    LABELS,
+    NAMES,
+    by_case,
+    display_name,
+    doubts,
+    run_ok,
+)
+from unsprung.study.thesis import COLUMNS, ROW_CONTROLLER, full_car_table
+
+DPI = 150
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
+    _plt().close(fig)
+    return buf.getvalue()
+
+
+def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
+    """Ratios to passive and absolute values of one road and speed (None without passive)."""
+    passive = group.get("passive")
+    if not run_ok(passive):
+        return None
+    controllers = [c for c in group if c != "passive" and run_ok(group[c])]
+    if not controllers:  # nothing to show relative to passive
+        return None
+    plt = _plt()
+    thesis = full_car_table(road, speed)
+    to_row = {v: k for k, v in ROW_CONTROLLER.items()}
+    fig = plt.figure(figsize=(11, 7.5))
+    grid = fig.add_gridspec(2, 4, height_ratios=[1.2, 1], hspace=0.45, wspace=0.35)
+    ax = fig.add_subplot(grid[0, :])
+    width = 0.8 / len(controllers)
+    x = np.arange(len(FINDING_KEYS))
+    for i, c in enumerate(controllers):
+        pos = x - 0.4 + width * (i + 0.5)
+        mark = " ⚠" if doubts(group[c]) else ""
+        ax.bar(pos, [group[c][k] / passive[k] for k in FINDING_KEYS], width,
+               label=display_name(c) + mark, color=f"C{i}")  # fmt: skip
+        label = to_row.get(c)
+        if thesis and label:
+            t = thesis[1]
+            ref = [
+                t[label][COLUMNS.index(k)] / t["Nominal"][COLUMNS.index(k)] for k in FINDING_KEYS
+            ]
+            first = not any(ln.get_label() == "thesis" for ln in ax.lines)
+            ax.plot(pos, ref, "k_", markersize=14, mew=2, label="thesis" if first else None)
+    ax.axhline(1.0, color="0.3", ls="--", lw=0.8)
+    ax.set_xticks(x, [f"{NAMES[k]} / passive" for k in FINDING_KEYS])
+    ax.set_ylabel("ratio to passive (–)")
+    title = f"{road}, {speed:g} km/h" + (f" (thesis Fig./Table {thesis[0]})" if thesis else "")
+    ax.set_title(
+        title
+        + ("; ⚠ physically doubtful" if any(doubts(r) for r in group.values() if run_ok(r)) else "")
+    )
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    ax.grid(axis="y", alpha=0.3)
+    names = ["passive", *controllers]
+    for j, k in enumerate(FINDING_KEYS):
+        sub = fig.add_subplot(grid[1, j])
+        values = [group[c][k] for c in names]
+        sub.bar(
+            range(len(names)), values, color=["0.6"] + [f"C{i}" for i in range(len(controllers))]
+        )
+        if thesis:
+            ref = [
+                thesis[1][to_row[c]][COLUMNS.index(k)] if c in to_row else math.nan for c in names
+            ]
+            sub.plot(range(len(names)), ref, "k_", markersize=10, mew=2)
+        sub.set_xticks(range(len(names)), [display_name(c) for c in names], rotation=60, fontsize=7)
+        sub.set_title(LABELS[k], fontsize=9)
+        sub.grid(axis="y", alpha=0.3)
+    return _png(fig)
+
+
+def overview_png(groups: dict) -> bytes | None:
+    """Heat map: KPI ratios to passive, scenarios × controllers, ours beside the thesis's."""
+    scenarios = [s for s, g in groups.items() if run_ok(g.get("passive"))]
+    controllers = list(dict.fromkeys(c for s in scenarios for c in groups[s] if c != "passive"))
+    if not scenarios or not controllers:
+        return None
+    plt = _plt()
+    to_row = {v: k for k, v in ROW_CONTROLLER.items()}
+    size = (4 + 4.4 * len(controllers), 3 + 0.9 * len(scenarios))
+    fig, axes = plt.subplots(2, 4, figsize=size, squeeze=False, layout="constrained")
+    norm = _norm()
+    image = None
+    for j, k in enumerate(FINDING_KEYS):
+        ours = np.full((len(scenarios), len(controllers)), np.nan)
+        theirs = np.full_like(ours, np.nan)
+        for a, s in enumerate(scenarios):
+            g = groups[s]
+            t = full_car_table(*s)
+            for b, c in enumerate(controllers):
+                if run_ok(g.get(c)):
+                    ours[a, b] = g[c][k] / g["passive"][k]
+                if t and c in to_row:
+                    i = COLUMNS.index(k)
+                    theirs[a, b] = t[1][to_row[c]][i] / t[1]["Nominal"][i]
+        for row, (data, who) in enumerate(((ours, "ours"), (theirs, "thesis"))):
+            ax = axes[row, j]
+            image = ax.imshow(data, cmap="RdBu_r", norm=norm, aspect="auto")
+            for (a, b), v in np.ndenumerate(data):
+                if math.isfinite(v):
+                    ax.text(b, a, f"{v:.2f}", ha="center", va="center", fontsize=7)
+            ax.set_title(f"{NAMES[k]} / passive, {who}", fontsize=9)
+            ax.set_xticks(
+                range(len(controllers)),
+                [display_name(c) for c in controllers],
+                rotation=60,
+                fontsize=7,
+            )
+            ticks = [f"{r.removeprefix('gerotek_')} {v:g}" for r, v in scenarios]
+            ax.set_yticks(range(len(scenarios)), ticks if j == 0 else [], fontsize=7)
+    bar = fig.colorbar(image, ax=axes, shrink=0.6, label="ratio to passive (–): blue better")
+    ticks = [0.5, 0.7, 1.0, 1.4, 2.0]
+    bar.set_ticks(ticks, labels=[f"{t:g}" for t in ticks])
+    bar.minorticks_off()
+    fig.suptitle("Every case: each controller's KPIs relative to the passive car")
+    return _png(fig)
+
+
+def _norm():
+    from matplotlib.colors import LogNorm
+
+    return LogNorm(vmin=0.5, vmax=2.0)
+
+
+def write_figures(means: list[dict], out: Path, only: set | None = None) -> None:
+    """Write ``fig_<road>_<speed>.png`` for every road and speed with a passive run, and
+    ``fig_overview.png``; ``only`` limits the per-case figures to those ``(road, speed)``."""
+    groups = by_case(means)
+    for (road, speed), group in groups.items():
+        if only is not None and (road, speed) not in only:
+            continue
+        png = figure_png(road, speed, group)
+        if png is not None:
+            write_bytes(out / f"fig_{road}_{speed:g}.png", png)
+    png = overview_png(groups)
+    if png is not None:
+        write_bytes(out / "fig_overview.png", png)

@@ -1,0 +1,118 @@
+"""The comparison's report: every controller tabulated, doubtful runs flagged and counted
+apart, a discussion of what was run, report.html with every figure, progress per batch."""
+
+from __future__ import annotations
+
+import csv
+import html.parser
+import math
+
+import pytest
+
+from unsprung.cli import main
+from unsprung.study.columns import CORNER_KEYS, KPI_KEYS, RUN_KEYS
+from unsprung.study.compare import CompareSettings
+from unsprung.study.report import render_summary
+
+ROAD = (
+    'name = "short_c"\ndescription = "20 m of ISO C"\nlength_m = 20.0\nwidth_m = 4.0\n'
+    "seed = 7\nlead_in_m = 10.0\ntaper_m = 2.0\nrun_out_m = 6.0\n"
+    '[surface.iso8608]\nclass = "C"\n'
+)
+
+
+def _row(controller, scale=1.0, **changes):
+    row = {"road": "gerotek_potholes", "seed": 2303, "speed_kmh": 10.0, "controller": controller,
+           "vehicle": "iwm", "status": "ok", "error": ""}  # fmt: skip
+    for k in (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS):
+        row[k] = 0.0
+    row.update(a_peak=10 * scale, vdv_v=5 * scale, vdv_ms=0.05 * scale, sigma_fz=0.3, e_c=900.0)
+    row.update(changes)
+    return row
+
+
+def _summary(rows):
+    settings = CompareSettings(roads=["gerotek_potholes"], speeds=[10.0],
+                               controllers=[r["controller"] for r in rows])  # fmt: skip
+    return render_summary(rows, settings, {"wall_time_s": 1.0, "sim_steps": 10})
+
+
+def test_a_run_with_a_wheel_in_the_air_is_flagged_and_its_findings_counted_apart():
+    # Table 6.5: SH and UNS both better than nominal in a_peak, VDV_v, VDV_ms and σ_Fz. Our
+    # UNS is better in all four but has its rear left wheel in the air 30 % of the time; our
+    # SH is better in three and worse in σ_Fz (0.32 against passive's 0.3)
+    rows = [_row("passive"), _row("uns", 0.8, sigma_fz=0.25, liftoff_rl=0.3),
+            _row("sh", 0.9, sigma_fz=0.32)]  # fmt: skip
+    text = _summary(rows)
+    assert "| UNS ⚠ |" in text and "| SH |" in text  # SH is sound: no flag
+    assert "a wheel in the air 30 % of the time" in text
+    assert "**Physically doubtful runs: 1 of 3**" in text
+    # SH's four findings are sound (three reproduced); UNS's four are counted apart
+    sound = "reproduced 3 of 4; from physically doubtful runs, not counted: reproduced 4 of 4"
+    assert sound in text
+    assert "All findings together: reproduced 7 of 8" in text
+    clean = _summary([_row("passive"), _row("uns", 0.8, sigma_fz=0.25)])
+    assert "No run is physically doubtful" in clean and "| UNS ⚠" not in clean
+
+
+def test_stop_hits_and_saturation_make_a_run_doubtful():
+    text = _summary([_row("passive", stop_hits=3), _row("sh", 0.9, saturation=0.01)])
+    assert "3 stop hits" in text and "actuator saturated 1.0 % of the time" in text
+    assert "**Physically doubtful runs: 2 of 2**" in text
+
+
+@pytest.fixture
+def road(tmp_path):
+    path = tmp_path / "short_c.toml"
+    path.write_text(ROAD)
+    return path
+
+
+def test_every_controller_is_tabulated_and_the_discussion_is_of_what_ran(tmp_path, road, capsys):
+    out = tmp_path / "out"
+    argv = ["compare", "--roads", str(road), "--speeds", "36", "72", "--controllers",
+            "passive", "frs-qc", "gh", "lqr", "--vehicle", "conventional", "--out", str(out),
+            "--no-rrd", "--jobs", "1"]  # fmt: skip
+    assert main(argv) == 0
+    err = capsys.readouterr().err
+    # a progress line per batch (two speeds: two batches), off a terminal
+    assert err.count("done (") == 2, err
+    summary = (out / "summary.md").read_text()
+    relative = summary.split("Relative to the passive car")[1].split("![")[0]
+    for name in ("frs-qc", "gh", "lqr"):
+        assert f"| {name} |" in relative, name
+    # the discussion names the car that ran, with its parameters, and no law that did not
+    rows = list(csv.DictReader((out / "kpis.csv").open()))
+    assert {r["vehicle"] for r in rows} == {"conventional"}
+    discussion = summary.split("## Where and why we differ")[1]
+    assert "(`conventional`)" in discussion and "unsprung mass 56 / 56 kg" in discussion
+    assert "70 kg" not in discussion and "**FRS.**" not in discussion
+    assert "k_s 25000 / 30000 N/m" in discussion
+
+
+def test_report_html_is_one_page_with_every_figure_embedded(tmp_path, road):
+    out = tmp_path / "out"
+    argv = ["compare", "--roads", str(road), "--speeds", "60", "--controllers", "passive",
+            "sh", "--out", str(out), "--no-rrd", "--jobs", "1"]  # fmt: skip
+    assert main(argv) == 0
+    page = (out / "report.html").read_text()
+
+    class Images(html.parser.HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.src, self.tables = [], 0
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "img":
+                self.src.append(dict(attrs)["src"])
+            self.tables += tag == "table"
+
+    parser = Images()
+    parser.feed(page)
+    parser.close()
+    figures = sorted(out.glob("fig_*.png"))
+    assert len(figures) == 2  # the case and the overview
+    assert len(parser.src) == len(figures)
+    assert all(s.startswith("data:image/png;base64,") for s in parser.src)  # offline
+    assert parser.tables >= 3 and "<h1>Full-car comparison</h1>" in page
+    assert not math.isnan(len(page))
