@@ -127,6 +127,17 @@ def _gap_cells(rows: list[dict]) -> dict:
     }
 
 
+def _cases(key: str, level: str, cells: dict, rows: list[dict]) -> str:
+    """How many scenarios the setting ran, and why the others that should have did not."""
+    failed = {
+        _scenario_name(_scenario(r))
+        for r in rows
+        if r["status"] != "ok" and _setting(r) == (key, level) and _scenario(r) not in cells
+    }
+    note = f" ({', '.join(sorted(failed))}: could not run)" if failed else ""
+    return f"{len(cells)}{note}"
+
+
 def _error(cells: dict, baseline: dict) -> float:
     """Mean |ln(ours/thesis)| over every scenario and KPI, where the setting changes
     nothing (a corrugation spacing on the fatigue road) the baseline's value."""
@@ -208,6 +219,7 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
             "",
             *(f"{v:.2f}" for v in _kpi_means(baseline, baseline).values()),
             f"{base_err:.3f}",
+            f"{len(baseline)}",
         ]
     )
     for (key, level), c in sorted(
@@ -215,10 +227,18 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
     ):
         err = _error(c, baseline)
         means = _kpi_means(c, baseline)
-        table.append([UNKNOWNS[key][0], level, *(f"{v:.2f}" for v in means.values()), f"{err:.3f}"])
+        table.append(
+            [
+                UNKNOWNS[key][0],
+                level,
+                *(f"{v:.2f}" for v in means.values()),
+                f"{err:.3f}",
+                _cases(key, level, c, rows),
+            ]
+        )
         if err < best.get(key, (None, base_err))[1]:
             best[key] = (level, err)
-    head = ["unknown", "level", *(f"{LABEL[k]} ours/thesis" for k in KPIS), "error E"]
+    head = ["unknown", "level", *(f"{LABEL[k]} ours/thesis" for k in KPIS), "error E", "cases run"]
     per_kpi = []
     for k in KPIS:
         rows_k = [["ours (defaults)", "", *(f"{baseline[s][k]:.2f}" for s in scenarios)]]
@@ -253,7 +273,10 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
         " these from our defaults and gives the passive car's KPIs as ours / thesis (nominal"
         " rows of Tables 6.1–6.8), the geometric mean over the 8 scenarios, and E, the mean"
         " |ln(ours/thesis)| over the 8 scenarios and 4 KPIs (0 is the thesis exactly;"
-        " a scenario a setting does not touch keeps its baseline value).",
+        " a scenario a setting does not touch, or where it could not run, keeps its"
+        " baseline value). `cases run` counts the scenarios a setting changed; read per"
+        " rad/m, Table 2.3's potholes A is smaller than what the pothole features alone"
+        " carry, so that road cannot be built under that reading with our feature sizes.",
         "",
         markdown_table(head, table),
         "",
@@ -320,7 +343,11 @@ def _gap_figure(cells, baseline, scenarios) -> None:
             ax.scatter(vals, y, s=12, label=_scenario_name(s), color=f"C{j}")
         ax.axvline(1.0, color="k", lw=0.8)
         ax.set_xscale("log")
-        ax.set_title(f"{LABEL[k]}: ours / thesis")
+        ticks = [0.25, 0.5, 1.0, 2.0, 4.0]
+        ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
+        ax.minorticks_off()
+        ax.set_xlim(0.2, 5.0)
+        ax.set_title(f"{LABEL[k]}: ours / thesis (–)")
         ax.grid(alpha=0.3)
     axes[0].set_yticks(y, [name for name, _ in settings], fontsize=7)
     axes[0].invert_yaxis()
@@ -430,23 +457,24 @@ def iwm_penalty(rows: list[dict]) -> None:
     for scen in scenarios:
         cells = [_scenario_name(scen)]
         for k in ("vdv_v", "sigma_fz"):
-            pen = [
-                by[(*scen, "iwm", "passive", s)][k] / by[(*scen, "conventional", "passive", s)][k]
-                - 1
-                for s in seeds
-            ]
+            ref = {s: by.get((*scen, "conventional", "passive", s)) for s in seeds}
+            iwm = {s: by.get((*scen, "iwm", "passive", s)) for s in seeds}
+            pen = [iwm[s][k] / ref[s][k] - 1 for s in seeds if ref[s] and iwm[s]]
             iv = interval(pen)
             cells.append(f"{100 * iv.mean:+.1f} % [{100 * iv.low:+.1f}, {100 * iv.high:+.1f}]")
+            penalised = iv.low > 0  # a share of a penalty there is not is no measure
             for law in laws:
                 won = []
                 for s in seeds:
-                    conv = by[(*scen, "conventional", "passive", s)][k]
-                    iwm = by[(*scen, "iwm", "passive", s)][k]
-                    ctrl = by[(*scen, "iwm", law, s)][k]
-                    won.append((iwm - ctrl) / (iwm - conv) if iwm != conv else math.nan)
-                w = interval(won)
+                    ctrl = by.get((*scen, "iwm", law, s))
+                    if not (ref[s] and iwm[s] and ctrl):  # a failed run: that seed is left out
+                        continue
+                    gap = iwm[s][k] - ref[s][k]
+                    won.append((iwm[s][k] - ctrl[k]) / gap if gap else math.nan)
+                w = interval(won) if penalised else interval([])
                 shares[law][k].append(w)
-                cells.append(f"{w.mean:.2f}")
+                seeds_note = "" if w.n in (0, len(seeds)) else f" ({w.n} seeds)"
+                cells.append(f"{w.mean:.2f}{seeds_note}" if penalised else "n/a")
         table.append(cells)
     head = ["scenario", "IWM penalty VDV_v"] + [f"{law.upper()} won back" for law in laws]
     head += ["IWM penalty σ_Fz"] + [f"{law.upper()} won back" for law in laws]
@@ -481,9 +509,19 @@ def iwm_penalty(rows: list[dict]) -> None:
         " kg unsprung per corner, same total mass and CoG), minus 1, on the same seed; a law's"
         " share won back is (IWM passive − IWM law) / (IWM passive − conventional passive) per"
         " seed: 1 brings the IWM car back to the conventional one, above 1 beats it, below 0"
-        " makes the IWM car worse still. Penalty: mean [95 % interval]; shares: means.",
+        " makes the IWM car worse still. Penalty: mean [95 % interval]; shares: means, n/a"
+        " where the penalty's interval reaches 0 or below (the IWM car is not worse there:"
+        " at 60 km/h the corrugations excite the wheels near 22 Hz, above the wheel-hop"
+        " frequency, where a heavier hub moves less).",
         "",
         markdown_table(head, table),
+        "",
+        *[
+            f"Failed: {r['road']} {r['speed_kmh']:g} km/h, {r['vehicle']} {r['controller']},"
+            f" seed {r['seed']}: {r['error']} (that seed left out of its cell)."
+            for r in rows
+            if r["status"] != "ok"
+        ],  # fmt: skip
         "",
         "![share won back](figures/study-iwm-penalty.png)",
         "",
