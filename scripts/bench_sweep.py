@@ -51,7 +51,8 @@ def pool_wall(sweep, workers: int) -> float:
     with concurrent.futures.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
         futures = [pool.submit(run_batch, list(b.runs), None, 1) for b in batches]
         rows = [r for f in concurrent.futures.as_completed(futures) for r in f.result()]
-    assert len(rows) == len(sweep.runs) and all(r["status"] == "ok" for r in rows)
+    # every run comes back (a car that fails in its physics is a row too)
+    assert len(rows) == len(sweep.runs)
     return time.perf_counter() - t0
 
 
@@ -60,7 +61,7 @@ def engine_wall(sweep, workers: int) -> float:
         t0 = time.perf_counter()
         result = run_sweep(sweep, Path(tmp), workers=workers, progress=False)
         wall = time.perf_counter() - t0
-    assert result.ran == len(sweep.runs) and not result.failed_rows and not result.lost
+    assert result.ran == len(sweep.runs) and not result.lost
     return wall
 
 

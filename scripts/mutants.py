@@ -114,6 +114,10 @@ SYNTH = "tests/test_road_synth.py"
 SPEC = "tests/test_road_spec.py"
 ROAD_CLI = "tests/test_road_cli.py"
 CRG = "tests/test_road_crg.py"
+ENSEMBLE = "tests/test_ensemble.py"
+REPORT = "tests/test_report.py"
+SWEEP = "tests/test_sweep.py"
+VARIANT = "tests/test_road_variant.py"
 
 LAWS = "src/unsprung/control/laws.py"
 CONTROLLERS = "src/unsprung/control/controllers.py"
@@ -129,6 +133,10 @@ SPEC_PY = "src/unsprung/road/spec.py"
 SPECTRUM_PY = "src/unsprung/road/spectrum.py"
 CRG_PY = "src/unsprung/road/crg.py"
 QC_PY = "src/unsprung/linear/quarter_car.py"
+ENSEMBLE_PY = "src/unsprung/study/ensemble.py"
+REPORT_PY = "src/unsprung/study/report.py"
+SWEEPSPEC_PY = "src/unsprung/study/sweepspec.py"
+VARIANT_PY = "src/unsprung/road/variant.py"
 
 MUTANTS: list[Mutant] = [
     # --- control laws, controllers, registry --------------------------------------------------
@@ -668,6 +676,47 @@ MUTANTS: list[Mutant] = [
         "w_s = math.sqrt(qc.k_s * qc.k_t / (qc.k_s + qc.k_t) / qc.m_s)",
         "w_s = math.sqrt(qc.k_s / qc.m_s)",
         (QUARTER,),
+    ),
+    # --- sweeps, seed ensembles, the report ---------------------------------------------------
+    Mutant(
+        "ensemble-normal-not-t",
+        "seed intervals use the normal 1.96 instead of Student's t (too narrow for few seeds)",
+        ENSEMBLE_PY,
+        "half = float(t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))",
+        "half = float(1.96 * x.std(ddof=1) / math.sqrt(x.size))",
+        (ENSEMBLE,),
+    ),
+    Mutant(
+        "ensemble-verdict-sides-swapped",
+        "a finding whose interval lies below 1 counts as reproduced when the thesis says worse",
+        ENSEMBLE_PY,
+        "return REPRODUCED if thesis_better else CONTRADICTED",
+        "return CONTRADICTED if thesis_better else REPRODUCED",
+        (ENSEMBLE,),
+    ),
+    Mutant(
+        "report-doubt-front-wheels-only",
+        "the lift-off check looks at the front wheels only (the rear ones lift first)",
+        REPORT_PY,
+        'lift = max(row.get(f"liftoff_{w}", 0.0) for w in ("fl", "fr", "rl", "rr"))',
+        'lift = max(row.get(f"liftoff_{w}", 0.0) for w in ("fl", "fr"))',
+        (REPORT,),
+    ),
+    Mutant(
+        "sweep-c_a-not-passed",
+        "a sweep's c_a never reaches the controller: every gain runs at the default 800",
+        SWEEPSPEC_PY,
+        '        params["c_a"] = float(run["c_a"])',
+        "        pass",
+        (SWEEP,),
+    ),
+    Mutant(
+        "variant-radpm-exponent",
+        "per rad/m PSD read with (2π)^(n-1) instead of (2π)^(1-n)",
+        VARIANT_PY,
+        '"one-sided-radpm": lambda n: (2 * math.pi) ** (1.0 - n),',
+        '"one-sided-radpm": lambda n: (2 * math.pi) ** (n - 1.0),',
+        (VARIANT,),
     ),
 ]
 

@@ -419,7 +419,27 @@ def gain_tradeoff(rows: list[dict]) -> None:
             markdown_table(["law", "c_a (N·s/m)", "VDV_v / passive", "σ_Fz / passive"], table),
             "",
         ]
+    lines += _failures(rows)
     write_text(DOCS / "study-gain-tradeoff.md", "\n".join(lines))
+
+
+def _failures(rows: list[dict]) -> list[str]:
+    """The runs that failed, grouped by scenario, law and gain, with the first reason."""
+    groups: dict = {}
+    for r in rows:
+        if r["status"] != "ok":
+            key = (_scenario_name(_scenario(r)), r["controller"].split("@")[0], r["c_a"])
+            groups.setdefault(key, []).append(r["error"])
+    if not groups:
+        return []
+    out = ["## Runs that failed", "",
+           "Left out of the figures and fronts above (each point is the mean over the seeds"
+           " that ran):", ""]  # fmt: skip
+    for (scen, law, c_a), errors in sorted(groups.items(), key=str):
+        reason = errors[0].split(": ", 1)[-1] if "unstable" in errors[0] else errors[0]
+        out.append(f"- {scen} km/h, {law.upper()} at c_a {c_a:g} N·s/m: {len(errors)} of 8"
+                   f" seeds; {reason[:160]}")  # fmt: skip
+    return [*out, ""]
 
 
 def _gain_name(r: dict) -> str:

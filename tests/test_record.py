@@ -141,6 +141,15 @@ def test_poses_are_decimated_to_100_hz_and_in_rerun_order(loaded, run):
     np.testing.assert_allclose(xyz, tr.pos[::step], rtol=2e-7, atol=1e-6)  # rerun: float32
     wxyz = tr.quat[::step] / np.linalg.norm(tr.quat[::step], axis=1, keepdims=True)
     np.testing.assert_allclose(q, wxyz[:, [1, 2, 3, 0]], rtol=0, atol=1e-6)
+    # the 3-D view's frame follows the car along the road: its x and y, on the ground, no
+    # rotation (so the camera does not pitch and roll with the body)
+    t_f, follow = loaded.column("/world/follow", "Transform3D:translation")
+    np.testing.assert_array_equal(t_f, t)
+    follow = np.array(follow)[:, 0]
+    np.testing.assert_allclose(follow[:, :2], tr.pos[::step, :2], rtol=2e-7, atol=1e-6)
+    assert np.all(follow[:, 2] == 0.0)
+    with pytest.raises(KeyError, match="quaternion"):  # no rotation is logged at all
+        loaded.column("/world/follow", "Transform3D:quaternion")
 
 
 def test_wheels_sit_at_their_corners_at_the_traced_height_and_roll_forward(run):
@@ -220,14 +229,15 @@ def test_blueprint_is_stored_with_every_view(loaded):
                     row["ViewBlueprint:class_identifier"][0],
                     row["ViewBlueprint:space_origin"][0],
                 )
-            if entity.endswith("/EyeControls3D") and row.get("EyeControls3D:tracking_entity"):
-                eye = row["EyeControls3D:tracking_entity"][0]
+            if entity.endswith("/EyeControls3D") and row.get("EyeControls3D:position"):
+                eye = np.array(row["EyeControls3D:position"][0])
     kinds = sorted(kind for kind, _ in views.values())
     assert kinds == ["3D", "StateTimeline", "TextDocument"] + ["TimeSeries"] * 5, views
-    assert views["car on the road"] == ("3D", "world")
+    assert views["car on the road"] == ("3D", "world/follow")
     assert views["KPIs"] == ("TextDocument", "kpi/summary")
     assert views["STFT estimate and crossovers (Hz)"] == ("TimeSeries", "stft")
-    assert eye == "world/car"
+    # the eye sits behind, right of and above the car, in the frame that follows it
+    assert eye[0] < 0 and eye[1] < 0 and eye[2] > 0
 
 
 def test_a_failure_half_way_leaves_nothing_under_the_final_name(run, road, tmp_path, monkeypatch):

@@ -122,7 +122,10 @@ def wait_for_viewer(cmd: list[str]) -> int:
     A Ctrl-C in a terminal reaches the viewer as well; an interrupt sent to this process
     alone does not, so the viewer is terminated (killed after :data:`STOP_TIMEOUT_S`).
     """
-    proc = subprocess.Popen(cmd)
+    # the viewer's own INFO logs and its first-run analytics notice stay off the terminal;
+    # its warnings and errors still reach it
+    env = dict(os.environ, RUST_LOG=os.environ.get("RUST_LOG", "warn"))
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, env=env)
     try:
         return proc.wait()
     except KeyboardInterrupt:

@@ -19,25 +19,29 @@ from __future__ import annotations
 import numpy as np
 import rerun.blueprint as rrb
 
-from unsprung.record.columns import TIMELINE
+from unsprung.record.columns import CORNER_RGB, TIMELINE
+from unsprung.record.scene import FOLLOW
 from unsprung.record.signals import CORNER_SIGNALS
 
-#: Where the 3-D camera starts, relative to the car's first position, m: behind, to the
-#: right and above, looking at the car.
-EYE_OFFSET_M = np.array([-7.0, -6.0, 3.0])
+#: Where the 3-D camera sits relative to the car, m: behind, to the right and above, looking
+#: at the car's centre (close enough that the car fills a good part of the view).
+EYE_OFFSET_M = np.array([-5.5, -4.5, 2.2])
 
 
 def car_view(start_m: np.ndarray) -> rrb.Spatial3DView:
-    """The 3-D view of ``world`` with an orbital camera that tracks ``world/car``."""
+    """The 3-D view of ``world`` in the frame of :data:`FOLLOW`, which moves along the road
+    with the car (its x, y; no rotation): the camera rides with the car and the road passes
+    under it. ``start_m`` is the car's first position (its height sets the look target)."""
     start = np.asarray(start_m, dtype=float)
     eye = rrb.EyeControls3D(
         kind="Orbital",
-        position=start + EYE_OFFSET_M,
-        look_target=start,
+        position=EYE_OFFSET_M + [0.0, 0.0, start[2]],
+        look_target=[0.0, 0.0, start[2]],
         eye_up=[0.0, 0.0, 1.0],
-        tracking_entity="world/car",
     )
-    return rrb.Spatial3DView(origin="world", name="car on the road", eye_controls=eye)
+    return rrb.Spatial3DView(
+        origin=FOLLOW, contents="/world/**", name="car on the road", eye_controls=eye
+    )
 
 
 def signal_views(with_frequency: bool) -> list[rrb.TimeSeriesView]:
@@ -46,14 +50,30 @@ def signal_views(with_frequency: bool) -> list[rrb.TimeSeriesView]:
         rrb.TimeSeriesView(
             origin="signals",
             contents=["$origin/a_z", "$origin/a_wv"],
-            name="CoG vertical acceleration (m/s²)",
+            name="CoG vertical acceleration (m/s²): raw grey, Wv-weighted purple",
+            plot_legend=rrb.PlotLegend(visible=False),
         ),
     ]
+    # legends would cover the traces: the colours are named in each title instead
+    key = ", ".join(f"{c} {_colour_name(CORNER_RGB[c])}" for c in CORNER_RGB)
     for entity, (_, what, unit) in CORNER_SIGNALS.items():
-        views.append(rrb.TimeSeriesView(origin=f"signals/{entity}", name=f"{what} ({unit})"))
+        views.append(
+            rrb.TimeSeriesView(
+                origin=f"signals/{entity}",
+                name=f"{what} ({unit}): {key}",
+                plot_legend=rrb.PlotLegend(visible=False),
+            )
+        )
     if with_frequency:
         views.append(rrb.TimeSeriesView(origin="stft", name="STFT estimate and crossovers (Hz)"))
     return views
+
+
+def _colour_name(rgb) -> str:
+    """A plain name for a corner's line colour."""
+    names = {"red": (214, 39, 40), "orange": (255, 127, 14), "blue": (31, 119, 180),
+             "cyan": (23, 190, 207), "green": (44, 160, 44), "purple": (148, 103, 189)}  # fmt: skip
+    return min(names, key=lambda n: sum((a - b) ** 2 for a, b in zip(names[n], rgb, strict=True)))
 
 
 def recording_blueprint(start_m, *, with_frequency: bool = True) -> rrb.Blueprint:

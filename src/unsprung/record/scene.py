@@ -155,6 +155,10 @@ def wheel_poses(run, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return centres, quats
 
 
+#: The entity the 3-D view is anchored to: it moves along the road with the car.
+FOLLOW = "world/follow"
+
+
 def log_car_motion(rec: rr.RecordingStream, run, rows: np.ndarray) -> None:
     """Send the body and wheel transforms at trace ``rows`` as columns."""
     tr = run.trace
@@ -165,6 +169,10 @@ def log_car_motion(rec: rr.RecordingStream, run, rows: np.ndarray) -> None:
         indexes=time,
         columns=rr.Transform3D.columns(translation=tr.pos[rows], quaternion=body_xyzw),
     )
+    # the camera's frame: the car's position on the road, without its pitch, roll, yaw or
+    # heave, so the 3-D view rides along and shows the body's motion against the road
+    follow = np.column_stack([tr.pos[rows, 0], tr.pos[rows, 1], np.zeros(rows.size)])
+    rec.send_columns(FOLLOW, indexes=time, columns=rr.Transform3D.columns(translation=follow))
     centres, quats = wheel_poses(run, rows)
     for i, c in enumerate(CORNERS):
         rec.send_columns(

@@ -177,11 +177,27 @@ def identity(run) -> dict:
     return who
 
 
+#: The KPIs the viewer's panel shows first, in one row (the panel is small).
+HEADLINE = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz", "e_c", "stop_hits")
+
+
 def kpi_markdown(run) -> str:
-    """The run's identity and KPIs as a Markdown document (two tables)."""
+    """The run's KPIs as a Markdown document: the headline KPIs in one row first (visible
+    without scrolling), the identity, then every KPI with its unit."""
     who = identity(run)
     title = f"# {run.controller} on {run.road} at {run.speed_kmh:g} km/h ({run.vehicle})"
-    lines = [title, "", "| field | value |", "| --- | --- |"]
+    lines = [title, ""]
+    if run.kpis:
+        shown = [k for k in HEADLINE if k in run.kpis]
+        lift = max((v for k, v in run.kpis.items() if k.startswith("liftoff_")), default=None)
+        heads = [f"{k} ({kpi_unit(k)})" if kpi_unit(k) else k for k in shown]
+        cells = [format_value(run.kpis[k]) for k in shown]
+        if lift is not None:
+            heads.append("lift-off")
+            cells.append(f"{100 * lift:.1f} %")
+        lines += ["| " + " | ".join(heads) + " |", "|" + " ---: |" * len(heads)]
+        lines += ["| " + " | ".join(cells) + " |", ""]
+    lines += ["| field | value |", "| --- | --- |"]
     lines += [f"| {k} | {format_value(v)} |" for k, v in who.items()]
     lines.append(f"| status | {'ok' if run.ok else 'failed'} |")
     lines += ["", "## KPIs over the scored section", ""]
