@@ -109,6 +109,15 @@ def _setting(r: dict) -> tuple[str, str] | None:
     return changed[0] if changed else None
 
 
+def _order(item) -> tuple:
+    """Unknowns in spec order, numeric levels by value."""
+    (key, level), _ = item
+    try:
+        return (list(UNKNOWNS).index(key), float(level), "")
+    except ValueError:
+        return (list(UNKNOWNS).index(key), 0.0, level)
+
+
 def _gap_cells(rows: list[dict]) -> dict:
     """{setting: {scenario: {kpi: mean over seeds of ours / thesis nominal}}}."""
     acc: dict = {}
@@ -192,7 +201,10 @@ def _calibrated(results: Path, baseline: dict) -> list[str]:
             )
     cells = {s: {k: float(np.mean(v)) for k, v in d.items()} for s, d in acc.items()}
     summary = (results / "summary.md").read_text().splitlines()
-    found = next((ln for ln in summary if ln.startswith("Thesis findings:")), "")
+    found = next((ln for ln in summary if ln.startswith("**Thesis findings**")), "")
+    found = found.split("): ", 1)[-1].split("; from physically")[0]
+    whole = next((ln for ln in summary if ln.startswith("**Thesis findings**")), "")
+    whole = whole.split("All findings together: ")[-1].rstrip(".")
     means = _kpi_means(cells, baseline)
     return [
         f"Run under the calibration (`unsprung compare --calibration thesis`, {results.name}):"
@@ -200,9 +212,9 @@ def _calibrated(results: Path, baseline: dict) -> list[str]:
         + ", ".join(f"{LABEL[k]} {v:.2f}" for k, v in means.items())
         + ".",
         "",
-        "The controllers' findings under it, predictions the calibration was not fitted to: "
-        + found.removeprefix("Thesis findings: ").split(" (each")[0]
-        + " of the thesis's better/worse-than-passive findings.",
+        "The controllers' findings under it, predictions the calibration was not fitted to"
+        f" (4 road seeds, 95 % intervals): from physically sound runs {found}; all"
+        f" findings together {whole}.",
         "",
     ]
 
@@ -222,9 +234,7 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
             f"{len(baseline)}",
         ]
     )
-    for (key, level), c in sorted(
-        cells.items(), key=lambda kv: (list(UNKNOWNS).index(kv[0][0]), kv[0][1])
-    ):
+    for (key, level), c in sorted(cells.items(), key=_order):
         err = _error(c, baseline)
         means = _kpi_means(c, baseline)
         table.append(
@@ -242,9 +252,7 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
     per_kpi = []
     for k in KPIS:
         rows_k = [["ours (defaults)", "", *(f"{baseline[s][k]:.2f}" for s in scenarios)]]
-        for (key, level), c in sorted(
-            cells.items(), key=lambda kv: (list(UNKNOWNS).index(kv[0][0]), kv[0][1])
-        ):
+        for (key, level), c in sorted(cells.items(), key=_order):
             rows_k.append(
                 [UNKNOWNS[key][0], level, *(f"{c[s][k]:.2f}" if s in c else "=" for s in scenarios)]
             )
@@ -331,10 +339,7 @@ def _gap_figure(cells, baseline, scenarios) -> None:
 
     fig, axes = plt.subplots(1, 4, figsize=(14, 5), sharey=True)
     settings = [("ours (defaults)", baseline)] + [
-        (f"{UNKNOWNS[k][0]}: {lv}", c)
-        for (k, lv), c in sorted(
-            cells.items(), key=lambda kv: (list(UNKNOWNS).index(kv[0][0]), kv[0][1])
-        )
+        (f"{UNKNOWNS[k][0]}: {lv}", c) for (k, lv), c in sorted(cells.items(), key=_order)
     ]
     y = np.arange(len(settings))
     for ax, k in zip(axes, KPIS, strict=True):

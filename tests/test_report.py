@@ -111,7 +111,10 @@ def test_report_html_is_one_page_with_every_figure_embedded(tmp_path, road):
     parser.feed(page)
     parser.close()
     figures = sorted(out.glob("fig_*.png"))
-    assert len(figures) == 2  # the case and the overview
+    # the case's ratios and absolute values, its time histories and spectra, the overview
+    assert [f.name for f in figures] == [
+        "fig_overview.png", "fig_short_c_60.png", "fig_short_c_60_signals.png"
+    ]  # fmt: skip
     assert len(parser.src) == len(figures)
     assert all(s.startswith("data:image/png;base64,") for s in parser.src)  # offline
     assert parser.tables >= 3 and "<h1>Full-car comparison</h1>" in page

@@ -36,6 +36,7 @@ from unsprung.study.calibration import calibration
 from unsprung.study.columns import CORNER_KEYS, CSV_COLUMNS, KPI_KEYS, RUN_KEYS
 from unsprung.study.engine import Task as EngineTask
 from unsprung.study.engine import cluster, run_tasks
+from unsprung.study.signals import run_signals
 
 DEFAULT_ROADS = (
     "gerotek_parallel_corrugations",
@@ -165,7 +166,12 @@ def _json_value(v):
 
 
 def _write_tables(
-    settings: CompareSettings, rows: list[dict], extra: dict, changed: set | None = None
+    settings: CompareSettings,
+    rows: list[dict],
+    extra: dict,
+    changed: set | None = None,
+    signals: dict | None = None,
+    overview: bool = True,
 ) -> None:
     from unsprung.study.ensemble import seed_means
     from unsprung.study.figures import write_figures
@@ -192,7 +198,8 @@ def _write_tables(
     write_json(out / "results.json", doc)
     summary = render_summary(rows, settings, extra)
     write_text(out / "summary.md", summary)
-    write_figures(seed_means(rows, (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS)), out, changed)
+    means = seed_means(rows, (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS))
+    write_figures(means, out, changed, signals, overview)
     # after the figures, which it embeds
     write_text(out / "report.html", to_html(summary, out, "unsprung: full-car comparison"))
 
@@ -274,15 +281,17 @@ def run_task(task: Task, controllers, vehicle, config, runs_dir, progress=None, 
     meta = [r for r in task.roads for _ in controllers]
     vehicle, params = vehicle if isinstance(vehicle, tuple) else (vehicle, None)
     runs = simulate_cases(cases, vehicle, config, progress, vehicle_params=params)
-    rows, crossovers, steps = [], {}, 0
+    rows, crossovers, steps, signals = [], {}, 0, {}
     for run, case, rr in zip(runs, cases, meta, strict=True):
         steps += run.trace.t.size
         rows.append(run_row(run, rr.seed))
         if run.crossovers_hz is not None:
             crossovers[run.controller] = _json_crossovers(run.crossovers_hz)
-        if runs_dir is not None and rr.record:
-            _record(run, case.road, runs_dir)
-    return rows, steps, crossovers
+        if rr.record:  # the first seed of each road: its recording and the report's plots
+            signals[(run.road, run.speed_kmh, run.controller)] = run_signals(run)
+            if runs_dir is not None:
+                _record(run, case.road, runs_dir)
+    return rows, steps, crossovers, signals
 
 
 def _ordered(rows: list[dict], roads: list, settings: CompareSettings) -> list[dict]:
@@ -328,15 +337,32 @@ def run_compare(
     t0 = time.perf_counter()
     done = 0.0
 
+    signals: dict = {}
+
+    # rows a case (road, speed) has when all its seeds and controllers are in
+    expected: dict = {}
+    for task in tasks:
+        for r in task.roads:
+            key = (r.variant.spec().name, task.speed_kmh)
+            expected[key] = expected.get(key, 0) + len(settings.controllers)
+    merged = {"tasks": 0}
+
     def merge(task, result):
         nonlocal done
-        task_rows, steps, crossovers = result
+        task_rows, steps, crossovers, task_signals = result
+        signals.update(task_signals)
         rows[:] = _ordered(rows + task_rows, roads, settings)
         extra["crossovers_hz"].update(crossovers)
         extra["sim_steps"] += steps
         extra["wall_time_s"] = time.perf_counter() - t0
-        changed = {(r["road"], r["speed_kmh"]) for r in task_rows}
-        _write_tables(settings, rows, extra, changed)
+        merged["tasks"] += 1
+        # the tables after every batch; a case's figures once all its runs are in (while the
+        # workers go on with the rest), the overview after the last batch
+        touched = {(r["road"], r["speed_kmh"]) for r in task_rows}
+        count = {c: sum((r["road"], r["speed_kmh"]) == c for r in rows) for c in touched}
+        complete = {c for c in touched if count[c] >= expected.get(c, 0)}
+        last = merged["tasks"] == len(tasks)
+        _write_tables(settings, rows, extra, complete, signals, overview=last)
         done += task.cost
         if progress:
             progress(f"{_task_label(task)} done", done / total)

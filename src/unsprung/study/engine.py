@@ -22,6 +22,14 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
 ADDRESS_ENV = "DASK_SCHEDULER_ADDRESS"
+#: Dask settings for the workers: no statistical profiler (it samples the task's stack every
+#: 10 ms, GIL time taken from a Python-bound simulation loop) and no GIL monitor. Set in the
+#: environment, so a local cluster's worker processes inherit them; for `dask worker`s on
+#: other machines, export the same variables there.
+WORKER_ENV = {
+    "DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED": "False",
+    "DASK_DISTRIBUTED__ADMIN__SYSTEM_MONITOR__GIL__ENABLED": "False",
+}
 
 
 @dataclass(frozen=True)
@@ -66,6 +74,8 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
             client.close()
         return
     n = max(1, workers or os.cpu_count() or 1)
+    for key, value in WORKER_ENV.items():
+        os.environ.setdefault(key, value)
     with (
         LocalCluster(
             n_workers=n,

@@ -158,8 +158,60 @@ def _norm():
     return LogNorm(vmin=0.5, vmax=2.0)
 
 
-def write_figures(means: list[dict], out: Path, only: set | None = None) -> None:
-    """Write ``fig_<road>_<speed>.png`` for every road and speed with a passive run, and
+def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
+    """Time histories and spectra of one road and speed, every controller (first seed).
+
+    Top: the Wv-weighted CoG acceleration over the scored section, and the body's pitch and
+    roll rates. Bottom: the PSDs of the CoG and of the unsprung acceleration, with the Wv
+    weighting's magnitude on the right axis of the first.
+    """
+    from unsprung.metrics.weighting import get_weighting
+
+    shown = {c: s for c, s in signals.items() if s is not None}
+    if not shown:
+        return None
+    plt = _plt()
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7.5), layout="constrained")
+    for i, (c, s) in enumerate(shown.items()):
+        colour = "0.4" if c == "passive" else f"C{i - 1 if 'passive' in shown else i}"
+        name = display_name(c)
+        axes[0, 0].plot(s["t"], s["a_wv"], color=colour, lw=0.7, label=name)
+        axes[0, 1].plot(s["t"], s["pitch_rate"], color=colour, lw=0.7, label=f"{name} pitch")
+        axes[0, 1].plot(s["t"], s["roll_rate"], color=colour, lw=0.7, ls=":", label=f"{name} roll")
+        axes[1, 0].semilogy(s["f"], s["psd_body"], color=colour, lw=0.9, label=name)
+        axes[1, 1].semilogy(s["f"], s["psd_hub"], color=colour, lw=0.9, label=name)
+    f = next(iter(shown.values()))["f"]
+    twin = axes[1, 0].twinx()
+    twin.plot(f, get_weighting("wv").magnitude(np.maximum(f, 1e-3)), "k--", lw=0.8)
+    twin.set_ylabel("|Wv| (–), dashed")
+    titles = [
+        ("Wv-weighted CoG acceleration", "time in the scored section (s)", "a_wv (m/s²)"),
+        ("body pitch (solid) and roll (dotted) rate", "time in the scored section (s)",
+         "rate (deg/s)"),
+        ("PSD of the CoG acceleration", "frequency (Hz)", "PSD ((m/s²)²/Hz)"),
+        ("PSD of the unsprung acceleration (mean of the corners)", "frequency (Hz)",
+         "PSD ((m/s²)²/Hz)"),
+    ]  # fmt: skip
+    for ax, (title, xlabel, ylabel) in zip(axes.flat, titles, strict=True):
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, ncol=len(shown), loc="upper right")
+    fig.suptitle(f"{road}, {speed:g} km/h: time histories and spectra (first road seed)")
+    return _png(fig)
+
+
+def write_figures(
+    means: list[dict],
+    out: Path,
+    only: set | None = None,
+    signals: dict | None = None,
+    overview: bool = True,
+) -> None:
+    """Write ``fig_<road>_<speed>.png`` for every road and speed with a passive run,
+    ``fig_<road>_<speed>_signals.png`` where ``signals`` (``(road, speed, controller)`` →
+    :func:`unsprung.study.signals.run_signals`) has its runs, and (with ``overview``)
     ``fig_overview.png``; ``only`` limits the per-case figures to those ``(road, speed)``."""
     groups = by_case(means)
     for (road, speed), group in groups.items():
@@ -168,6 +220,10 @@ def write_figures(means: list[dict], out: Path, only: set | None = None) -> None
         png = figure_png(road, speed, group)
         if png is not None:
             write_bytes(out / f"fig_{road}_{speed:g}.png", png)
-    png = overview_png(groups)
+        case = {c: (signals or {}).get((road, speed, c)) for c in group}
+        png = signals_png(road, speed, {c: s for c, s in case.items() if s is not None})
+        if png is not None:
+            write_bytes(out / f"fig_{road}_{speed:g}_signals.png", png)
+    png = overview_png(groups) if overview else None
     if png is not None:
         write_bytes(out / "fig_overview.png", png)

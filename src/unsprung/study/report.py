@@ -174,6 +174,7 @@ def _section(
     lines += _normalised_table(group, ran, thesis, ratios if n_seeds > 1 else None)
     if "passive" in ran and len(ran) > 1:  # the figure figures.figure_png draws
         lines += [f"![{road}, {speed:g} km/h](fig_{road}_{speed:g}.png)", ""]
+    lines += [f"![time histories and spectra](fig_{road}_{speed:g}_signals.png)", ""]
     ours = ours_table(group)
     found = findings(ours, thesis[1], ratios) if thesis else []
     for f in found:
