@@ -205,6 +205,10 @@ def test_an_interrupt_leaves_whole_outputs_and_a_rerun_matches(tmp_path, short_r
     assert no_wall_time(again) == no_wall_time((fresh / "kpis.csv").read_text())
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_sigint_to_a_parallel_compare(tmp_path, short_road):
     # a real Ctrl-C to the command with worker processes: exit 130, one line, no workers left
     out = tmp_path / "out"
@@ -229,7 +233,11 @@ def test_sigint_to_a_parallel_compare(tmp_path, short_road):
     # eight controllers make the flat road's batch about 15 s of work on this machine (three
     # took 8 s, close enough to a fixed wait to race); the interrupt comes 2 s after the
     # output directory appears, i.e. once the inputs are validated and the workers start
-    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    # a shell that starts jobs in the background hands them SIGINT ignored (and Python then
+    # never turns it into KeyboardInterrupt): give the command Ctrl-C as a terminal would
+    proc = subprocess.Popen(
+        cmd, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, preexec_fn=_default_sigint
+    )
     deadline = time.monotonic() + 60
     while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)

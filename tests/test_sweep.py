@@ -143,6 +143,14 @@ FATIGUE = "[base]\nroad = 'gerotek_fatigue'\nspeed_kmh = 60\n"
             FATIGUE + "psd_convention = 'per-hz'\n",
             "psd_convention must be one of",
         ),
+        (
+            FATIGUE + "[axes]\ncontroller = ['sh', 'uns']\n'param.alfa' = [0.3]\n",
+            "param.alfa: no controller of the sweep (sh, uns) has a parameter 'alfa'",
+        ),
+        (
+            FATIGUE + "[axes]\ncontroller = ['passive', 'lqr']\nc_a = [400]\n",
+            "c_a: no controller of the sweep has an active gain",
+        ),
         ("[base\nroad = 1\n", "invalid TOML"),
         ("[runs]\n", "unknown table [runs]"),
     ],
@@ -303,7 +311,13 @@ def test_resume_after_an_interrupt_gives_the_uninterrupted_table(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "unsprung", "sweep", str(spec), "--out", str(out),
            "--workers", "1"]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # Ctrl-C as a terminal delivers it, even under a shell that runs us with SIGINT ignored
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.monotonic() + 120
     while not (out / "runs.parquet").exists() and time.monotonic() < deadline:
         time.sleep(0.05)

@@ -131,6 +131,7 @@ def parse_sweep(data: dict, path: Path) -> Sweep:
             raise InputError(f"{path}: base.{missing[0]} is required (or an axis of it)")
     axis_names = tuple(dict.fromkeys([k for g in grids for k in g] + list(sampled[0])))
     runs = _expand(base, grids, sampled, path)
+    _check_params(base, grids, sampled[0], runs, path)
     _check_runs(runs, path)
     digest = run_id({"runs": [run_id(r) for r in runs]})
     return Sweep(name or path.stem, path, axis_names, tuple(runs), batch_size, digest)
@@ -268,6 +269,23 @@ def _applicable(run: dict) -> dict:
         if key.startswith("param.") and key[6:] not in law.params:
             out[key] = None
     return out
+
+
+def _check_params(base: dict, grids: list[dict], ranges: dict, runs: list[dict], path) -> None:
+    """A ``param.NAME`` (or ``c_a``) that no controller of the sweep has is a typo, not a
+    parameter to drop silently."""
+    from unsprung.control.registry import LAWS
+
+    names = {r["controller"] for r in runs}
+    given = {k for k in (*base, *(k for g in grids for k in g), *ranges)}
+    for key in sorted(k for k in given if k.startswith("param.")):
+        if not any(key[6:] in LAWS[c].params for c in names if c in LAWS):
+            raise InputError(
+                f"{path}: {key}: no controller of the sweep ({', '.join(sorted(names))}) has a"
+                f" parameter {key[6:]!r}"
+            )
+    if "c_a" in given and names <= NO_C_A:
+        raise InputError(f"{path}: c_a: no controller of the sweep has an active gain")
 
 
 def _check_runs(runs: list[dict], path: Path) -> None:
