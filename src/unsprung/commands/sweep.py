@@ -32,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--retry-failed",
         action="store_true",
-        help="with --resume: run the failed rows again too",
+        help="--resume, and run the failed rows again too",
     )
     p.set_defaults(func=run)
 
@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
             out,
             scheduler=args.scheduler,
             workers=args.workers,
-            resume=args.resume,
+            resume=args.resume or args.retry_failed,
             retry_failed=args.retry_failed,
         )
     except KeyboardInterrupt:
