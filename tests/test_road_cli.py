@@ -111,3 +111,11 @@ def test_plot_of_a_flat_road_is_quiet_and_only_png(tmp_path, capsys):
     jpg = tmp_path / "flat.jpg"
     assert main(["roads", "plot", "flat", "-o", str(jpg)]) == 2
     assert ".png" in capsys.readouterr().err and not jpg.exists()
+
+
+def test_roads_show_gives_feature_positions_on_the_plots_x_too(capsys):
+    assert main(["roads", "show", "gerotek_potholes"]) == 0
+    out = capsys.readouterr().out
+    # roads/gerotek_potholes.toml: lead-in 20 m + taper 5 m, so the scored section starts at
+    # x = 25 m and its first pothole (10 m in) is at x = 35 m on the height map
+    assert "at 10, 20, 30, 50" in out and "(x = 35, 45, 55, 75" in out

@@ -101,23 +101,31 @@ def run_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def _feature_line(f: dict) -> str:
+def _feature_line(f: dict, offset_m: float = 0.0) -> str:
+    """A feature in one line; positions along the road from the scored section's start, and
+    (``offset_m``: where that start is on the grid) as the x of ``roads plot``."""
     kind = f["type"]
+
+    def at(*s_m) -> str:
+        along = ", ".join(f"{s:g}" for s in s_m)
+        grid = ", ".join(f"{s + offset_m:g}" for s in s_m)
+        return f"{along} m from the scored start (x = {grid} m)"
+
     if kind == "corrugations":
         angles = f["angle_deg"]
         angle = f"{angles[0]:g}°" if len(angles) == 1 else "→".join(f"{a:g}" for a in angles) + "°"
         return (
-            f"corrugations {f['start_m']:g}–{f['end_m']:g} m: {f['profile']}, height"
+            f"corrugations from {at(f['start_m'])} to {f['end_m']:g} m: {f['profile']}, height"
             f" {f['height_m'] * 1e3:g} mm, spacing {f['spacing_m']:g} m, angle {angle}"
         )
     if kind == "potholes":
         return (
             f"{len(f['x_m'])} potholes: depth {f['depth_m'] * 1e3:g} mm,"
-            f" {f['length_m']:g} × {f['width_m']:g} m, edge {f['edge_m']:g} m, at x ="
-            f" {', '.join(f'{x:g}' for x in f['x_m'])} m"
+            f" {f['length_m']:g} × {f['width_m']:g} m, edge {f['edge_m']:g} m, at"
+            f" {at(*f['x_m'])}"
         )
     return (
-        f"bump at {f['x_m']:g} m: {f['profile']}, height {f['height_m'] * 1e3:g} mm,"
+        f"bump at {at(f['x_m'])}: {f['profile']}, height {f['height_m'] * 1e3:g} mm,"
         f" length {f['length_m']:g} m"
     )
 
@@ -176,7 +184,7 @@ def run_show(args: argparse.Namespace) -> int:
     if road.features:
         print("features:")
         for f in road.features:
-            print(f"  {_feature_line(f)}")
+            print(f"  {_feature_line(f, road.scored_start_m)}")
     return 0
 
 

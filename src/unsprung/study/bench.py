@@ -31,6 +31,8 @@ import time
 import mujoco
 import numpy as np
 
+from unsprung.study.progress import Progress
+
 ROAD = "gerotek_fatigue"
 SPEED_KMH = 60.0
 
@@ -224,10 +226,18 @@ print('WORKERS', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
 def run_bench(full: bool = True, out_dir: str = "results/bench", rounds: int = 5) -> dict:
     """Every figure and ratio of the module docstring (``full=False``: no comparison)."""
     res: dict = {"cpus": os.cpu_count()}
-    res.update(step_costs(rounds))
-    res.update(stft_update())
-    res.update(scipy_peer())
-    res.update(batch_and_memory(out_dir, full))
+    stages = [
+        ("bare and closed-loop step costs", lambda: step_costs(rounds)),
+        ("STFT update", stft_update),
+        ("scipy peer", scipy_peer),
+        ("batch throughput" + (" and the default comparison" if full else ""),
+         lambda: batch_and_memory(out_dir, full)),
+    ]  # fmt: skip
+    bar = Progress(len(stages), "stages")
+    for label, stage in stages:
+        res.update(stage())
+        bar.update(1, label)
+    bar.close()
     res["ratio_peer_to_mujoco_per_sim_s"] = res["peer_s_per_sim_s"] / res["mujoco_s_per_sim_s"]
     if full:
         threads = res["threads"]

@@ -38,6 +38,7 @@ from unsprung.metrics.kpi import performance_index
 from unsprung.quarter import inputs as qc_inputs
 from unsprung.quarter.responses import RESPONSES, analytic_response, default_grid, rig_responses
 from unsprung.quarter.rig import qc_kpis, simulate_quarter_car
+from unsprung.study.progress import Progress
 from unsprung.study.thesis import QUARTER_CAR, ROW_CONTROLLER, ROWS
 from unsprung.tables import markdown_table
 
@@ -305,16 +306,29 @@ def _simulations(variants: list[Variant], jobs: int, progress) -> tuple[dict, di
         f"qc study: chirp 0.1–30 Hz over 100 s, {len(variants)} controllers on the MuJoCo"
         f" rig; bump and random road, {len(TIME_ROWS)} controllers; {jobs} process(es)"
     )
+    bar = Progress(len(chunks) + 2, "parts")  # the chirp chunks, the random and bump tables
     if jobs == 1:
         chirp = [chirp_responses([v.spec for v in variants])]
-        timed = {k: time_domain_table(k) for k in ("random", "bump")}
+        bar.update(1, f"chirp responses of {len(variants)} controllers")
+        timed = {}
+        for k in ("random", "bump"):
+            timed[k] = time_domain_table(k)
+            bar.update(1, f"{k} road table")
     else:
         ctx = multiprocessing.get_context("spawn")
         with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
             chirp_f = [pool.submit(chirp_responses, [v.spec for v in c]) for c in chunks]
             timed_f = {k: pool.submit(time_domain_table, k) for k in ("random", "bump")}
+            names = {
+                f: f"chirp responses of {len(c)} controllers"
+                for f, c in zip(chirp_f, chunks, strict=True)
+            }
+            names.update({f: f"{k} road table" for k, f in timed_f.items()})
+            for f in concurrent.futures.as_completed(names):
+                bar.update(1, names[f])
             chirp = [f.result() for f in chirp_f]
             timed = {k: f.result() for k, f in timed_f.items()}
+    bar.close()
     rig = {}
     for chunk, responses in zip(chunks, chirp, strict=True):
         rig.update(zip(chunk, responses, strict=True))
