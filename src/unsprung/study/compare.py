@@ -1,11 +1,15 @@
-"""The comparison: roads × speeds × controllers, batched per road and speed, with its outputs.
+"""The comparison: roads × speeds × controllers, batched per speed, with its outputs.
 
-:func:`run_compare` checks every name first (roads, speeds, controllers, vehicle), then
-runs one batch per speed (every road and controller) and after each batch rewrites —
-atomically, so an interrupt leaves the completed outputs whole — ``kpis.csv``,
-``results.json``, ``summary.md`` and the figures, and writes each run's recording
-``runs/<road>_<speed>_<controller>.rrd``. A run that
-fails keeps its row with the reason; the others go on.
+:func:`run_compare` checks every name first (roads, speeds, controllers, vehicle, seeds,
+calibration), then runs its batches — road realisations at one speed with every controller
+— on the Dask engine (:mod:`unsprung.study.engine`; ``jobs=1`` in this process). After
+each batch it rewrites, atomically (an interrupt leaves the completed outputs whole),
+``kpis.csv``, ``results.json``, ``summary.md`` and ``report.html``, draws the figures of
+the cases whose runs are all in (the overview after the last batch), and the workers write
+each run's recording ``runs/<road>_<speed>_<controller>.rrd`` (first seed only). With
+``seeds`` every road runs with that many random-layer seeds, every controller on the same
+ones (:mod:`unsprung.study.ensemble`). A run that fails keeps its row with the reason; the
+others go on.
 """
 
 from __future__ import annotations
@@ -317,8 +321,8 @@ def run_compare(
 ) -> CompareResult:
     """Run the comparison and write its outputs (see the module docstring).
 
-    Batches run in ``settings.jobs`` worker processes (each writes its runs' recordings);
-    the tables and figures are rewritten whenever a batch completes. ``progress(label,
+    Batches run on ``settings.jobs`` single-threaded Dask workers (each writes its runs'
+    recordings); the tables are rewritten whenever a batch completes. ``progress(label,
     fraction)`` is called as the work goes on.
     """
     roads = validate(settings)
