@@ -12,6 +12,7 @@ import json
 import math
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -432,3 +433,19 @@ def test_a_run_that_cannot_start_fails_alone_and_its_batch_mates_run(tmp_path):
     assert "unstable" in rows[2]["error"] and "controller 'frs'" in rows[2]["error"]
     assert "surface.iso8608.class" in rows[3]["error"] and math.isnan(rows[3]["vdv_v"])
     assert rows[0]["vdv_v"] > 0 and rows[1]["vdv_v"] > 0
+
+
+def test_an_unreachable_scheduler_is_one_line_and_nothing_is_written(tmp_path, capsys):
+    spec = _spec(tmp_path, 'controller = ["passive"]')
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    out = tmp_path / "out"
+    assert (
+        main(["sweep", str(spec), "--out", str(out), "--scheduler", f"tcp://127.0.0.1:{port}"]) == 2
+    )
+    lines = capsys.readouterr().err.strip().splitlines()
+    # the sweep's one-line announcement ("t: 1 runs"), then the error, one line
+    assert lines[-1].startswith("unsprung: error: cannot reach the Dask scheduler at tcp://")
+    assert len(lines) == 2 and lines[0] == "t: 1 runs"
+    assert not out.exists()

@@ -78,7 +78,6 @@ def run_sweep(
         raise InputError(
             f"{out / PARQUET} exists: --resume to run the missing rows, or another --out"
         )
-    ensure_dir(out)
     table = RunTable(out, columns(sweep))
     if resume:
         table.load()
@@ -87,9 +86,10 @@ def run_sweep(
     order = [run_id(r) for r in sweep.runs]
     table.keep(order)
     todo = [r for r, key in zip(sweep.runs, order, strict=True) if key not in table.rows]
-    _write_meta(sweep, out)
     result = SweepResult(table, ran=0, skipped=len(sweep.runs) - len(todo))
     if not todo:
+        ensure_dir(out)
+        _write_meta(sweep, out)
         table.write()
         return result
     length = _road_length(sweep)
@@ -107,7 +107,10 @@ def run_sweep(
             bar.update(len(rows), task.label)
 
     try:
+        # nothing is written before the cluster answers (an unreachable scheduler: one line)
         with cluster(scheduler, workers) as client:
+            ensure_dir(out)
+            _write_meta(sweep, out)
             lost = run_tasks(client, tasks, arrived)
     finally:
         if bar:
