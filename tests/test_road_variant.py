@@ -68,3 +68,12 @@ def test_applicable_keeps_only_the_fields_a_road_has():
         .roughness.band_cpm[0],
         0.2,
     )
+
+
+def test_a_malformed_road_file_is_one_line_through_a_variant_too(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "x"\n[surface\n')
+    with pytest.raises(InputError, match=r"bad.toml: invalid TOML: .*line 2"):
+        RoadVariant(str(bad), seed=3).spec()
+    with pytest.raises(InputError, match="invalid TOML"):
+        applicable(str(bad), (("surface.roughness.n", 2.0),))

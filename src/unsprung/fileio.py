@@ -12,6 +12,7 @@ import contextlib
 import json
 import os
 import tempfile
+import tomllib
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
@@ -51,6 +52,16 @@ def read_text(path: str | os.PathLike, kind: str = "text file") -> str:
             f"{path}: line {line}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset"
             f" {exc.start})"
         ) from None
+
+
+def read_toml(path: str | os.PathLike, kind: str = "TOML file") -> dict:
+    """The parsed TOML of an input file, or :class:`InputError` naming the file (and, for
+    invalid TOML, tomllib's line and column)."""
+    text = read_text(path, kind)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{Path(path)}: invalid TOML: {exc}") from None
 
 
 def ensure_dir(path: str | os.PathLike) -> Path:

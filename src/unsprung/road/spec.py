@@ -15,7 +15,6 @@ file, the field (dotted TOML path, e.g. ``surface.features[1].depth_m``) and the
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -572,9 +571,5 @@ def read_spec(path: str | Path) -> RoadSpec:
         type, out of range or unknown; the message names the file, the field and the value.
     """
     path = Path(path)
-    text = fileio.read_text(path, "road file")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: invalid TOML: {exc}") from None
+    data = fileio.read_toml(path, "road file")
     return parse_spec(data, path, toml_path=path.resolve())

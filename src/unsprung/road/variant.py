@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -94,7 +93,7 @@ class RoadVariant:
                     " (only its scale)"
                 )
             return crg_spec(path)
-        data = tomllib.loads(fileio.read_text(path, "road file"))
+        data = fileio.read_toml(path, "road file")
         data = self._changed(data, path)
         return parse_spec(data, path, toml_path=path.resolve())
 
@@ -133,7 +132,7 @@ def applicable(road: str, overrides) -> tuple:
     path = resolve_road(road)
     if path.suffix.lower() == ".crg":
         return ()
-    data = tomllib.loads(fileio.read_text(path, "road file"))
+    data = fileio.read_toml(path, "road file")
     out = []
     for key, value in overrides:
         try:

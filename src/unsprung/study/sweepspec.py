@@ -41,7 +41,6 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -99,12 +98,7 @@ def read_sweep(path: str | Path) -> Sweep:
         naming the file and the field.
     """
     path = Path(path)
-    text = fileio.read_text(path, "sweep spec")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: invalid TOML: {exc}") from None
-    return parse_sweep(data, path)
+    return parse_sweep(fileio.read_toml(path, "sweep spec"), path)
 
 
 def parse_sweep(data: dict, path: Path) -> Sweep:
