@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from unsprung.control.registry import get_law
     from unsprung.fileio import require_parent_dir
     from unsprung.road import load_road
-    from unsprung.study.compare import KPI_KEYS, RUN_KEYS
+    from unsprung.study.columns import KPI_KEYS, RUN_KEYS
 
     get_law(args.controller)  # check every name before any work
     car_spec(args.vehicle)

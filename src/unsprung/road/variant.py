@@ -15,6 +15,7 @@ G_Ω(Ω) = A·Ω^-n; since G_φ(φ) = 2π·G_Ω(2πφ), the coefficient per cycl
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -124,6 +125,17 @@ class RoadVariant:
     def label(self) -> str:
         """The road's name in tables: the file's name (the changes are columns of their own)."""
         return self.spec().name
+
+
+#: Roads a process keeps built (about 50 MB each with their tyre surfaces): a batch of the
+#: comparison has at most 4 road realisations.
+BUILT_ROADS = 4
+
+
+@functools.lru_cache(maxsize=BUILT_ROADS)
+def built(variant: RoadVariant) -> Road:
+    """``variant.load()``, kept for the process's next batches on the same road."""
+    return variant.load()
 
 
 def applicable(road: str, overrides) -> tuple:

@@ -2,33 +2,25 @@
 
 Workers receive runs as plain dicts of field → value (:mod:`unsprung.study.sweepspec`) and
 build the roads themselves, from the road files and the road cache (a grid never travels
-through the scheduler). A worker keeps its last few roads, so consecutive batches on the
-same road do not rebuild it.
+through the scheduler). A worker keeps its last few roads (:func:`unsprung.road.variant.built`),
+so consecutive batches on the same road do not rebuild it.
 """
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 from pathlib import Path
 
 from unsprung.errors import InputError, SimulationError
-
-#: Roads a worker keeps built (about 20 MB each with their tyre surfaces).
-ROAD_CACHE_SIZE = 4
+from unsprung.road.variant import built
 
 
 def kpi_columns() -> tuple[str, ...]:
     """The KPI and run columns of a row: every key of ``unsprung run --json`` but the names."""
-    from unsprung.study.columns import CORNER_KEYS, KPI_KEYS, RUN_KEYS
+    from unsprung.study.columns import ROW_KEYS
 
-    return (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS)
-
-
-@functools.lru_cache(maxsize=ROAD_CACHE_SIZE)
-def _road(variant):
-    return variant.load()
+    return ROW_KEYS
 
 
 def run_batch(
@@ -89,7 +81,7 @@ def _roads(runs: list[dict], spec_path: str | None, errors: dict) -> list:
     for i, r in enumerate(runs):
         try:
             variant = road_variant(r, where)
-            out.append((variant, _road(variant)))
+            out.append((variant, built(variant)))
         except InputError as exc:
             errors[i] = str(exc)
             out.append((None, None))

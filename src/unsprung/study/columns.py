@@ -19,6 +19,8 @@ RUN_KEYS = (
     "sim_time_s",
     "wall_time_s",
 )
+#: Every value of a run's row beyond its names: KPIs, per-corner values, run checks.
+ROW_KEYS = (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS)
 CSV_COLUMNS = (
     "road",
     "seed",

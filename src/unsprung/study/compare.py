@@ -15,7 +15,6 @@ others go on.
 from __future__ import annotations
 
 import csv
-import functools
 import io
 import math
 import os
@@ -33,11 +32,9 @@ from unsprung.car.vehicle import build_car
 from unsprung.control.registry import get_law
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_json, write_text
-from unsprung.road.variant import RoadVariant
+from unsprung.road.variant import RoadVariant, built
 from unsprung.study.calibration import calibration
-
-# the columns live in study.columns (the report and sweeps read them too); re-exported here
-from unsprung.study.columns import CORNER_KEYS, CSV_COLUMNS, KPI_KEYS, RUN_KEYS
+from unsprung.study.columns import CSV_COLUMNS, ROW_KEYS
 from unsprung.study.engine import Task as EngineTask
 from unsprung.study.engine import cluster, run_tasks
 from unsprung.study.signals import run_signals
@@ -125,7 +122,7 @@ def run_row(run, seed: int | None = None) -> dict:
         "status": "ok" if run.ok else "failed",
         "error": "" if run.ok else str(run.error),
     }
-    for key in (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS):
+    for key in ROW_KEYS:
         row[key] = run.kpis.get(key, math.nan)
     if not run.ok:
         row["wall_time_s"] = run.wall_time_s
@@ -193,7 +190,7 @@ def _write_tables(
             "controllers": [r for r in dict.fromkeys(r["controller"] for r in rows)],
             "vehicle": settings.vehicle,
             "seeds": settings.seeds,
-            "calibration": calibration(settings.calibration) or None,
+            "calibration": extra.get("calibration") or None,
             "recordings": settings.rrd,
             "sim_config": asdict(settings.config),
         },
@@ -202,7 +199,7 @@ def _write_tables(
     write_json(out / "results.json", doc)
     summary = render_summary(rows, settings, extra)
     write_text(out / "summary.md", summary)
-    means = seed_means(rows, (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS))
+    means = seed_means(rows, ROW_KEYS)
     write_figures(means, out, changed, signals, overview)
     # after the figures, which it embeds
     write_text(out / "report.html", to_html(summary, out, "unsprung: full-car comparison"))
@@ -268,11 +265,6 @@ def plan_tasks(runs: Sequence[RoadRun], lengths: dict, speeds: Sequence[float], 
     return sorted(tasks, key=lambda t: -t.cost)
 
 
-@functools.lru_cache(maxsize=8)
-def _load(variant):
-    return variant.load()
-
-
 def run_task(task: Task, controllers, vehicle, config, runs_dir, progress=None, loaded=None):
     """Run one batch (in this process or a worker): its KPI rows, steps and crossovers.
 
@@ -280,7 +272,7 @@ def run_task(task: Task, controllers, vehicle, config, runs_dir, progress=None, 
     """
     loaded = loaded or {}
     # one Road object per realisation, shared by its cars and their recordings
-    roads = [loaded.get(r.variant) or _load(r.variant) for r in task.roads]
+    roads = [loaded.get(r.variant) or built(r.variant) for r in task.roads]
     cases = [Case(road, task.speed_kmh, c) for road in roads for c in controllers]
     meta = [r for r in task.roads for _ in controllers]
     vehicle, params = vehicle if isinstance(vehicle, tuple) else (vehicle, None)
@@ -371,7 +363,7 @@ def run_compare(
         if progress:
             progress(f"{_task_label(task)} done", done / total)
 
-    cal = calibration(settings.calibration)
+    cal = extra["calibration"]
     vehicle = (settings.vehicle, cal.get("vehicle") or None)
     config = replace(settings.config, tyre=cal["tyre"]) if "tyre" in cal else settings.config
     args = (settings.controllers, vehicle, config, runs_dir)

@@ -57,8 +57,9 @@ def verdict(thesis_better: bool, ratio: Interval) -> str:
     return UNDECIDED
 
 
-def _ok(row: dict) -> bool:
-    return row.get("status") == "ok"
+def run_ok(row: dict | None) -> bool:
+    """Whether a run's row is there and its run ended well."""
+    return row is not None and row.get("status") == "ok"
 
 
 def paired_ratios(rows: list[dict], keys, reference: str = "passive") -> dict:
@@ -67,12 +68,12 @@ def paired_ratios(rows: list[dict], keys, reference: str = "passive") -> dict:
     ref = {
         (r["road"], r["speed_kmh"], r.get("seed")): r
         for r in rows
-        if r["controller"] == reference and _ok(r)
+        if r["controller"] == reference and run_ok(r)
     }
     per: dict[tuple, dict[str, list]] = {}
     for r in rows:
         base = ref.get((r["road"], r["speed_kmh"], r.get("seed")))
-        if base is None or not _ok(r):
+        if base is None or not run_ok(r):
             continue
         bucket = per.setdefault((r["road"], r["speed_kmh"], r["controller"]), {})
         for k in keys:
@@ -91,7 +92,7 @@ def seed_means(rows: list[dict], keys) -> list[dict]:
         groups.setdefault((r["road"], r["speed_kmh"], r["controller"]), []).append(r)
     out = []
     for members in groups.values():
-        ok = [r for r in members if _ok(r)]
+        ok = [r for r in members if run_ok(r)]
         row = dict(members[0])
         for k in keys:
             values = [r[k] for r in ok if isinstance(r.get(k), int | float)]
@@ -99,7 +100,7 @@ def seed_means(rows: list[dict], keys) -> list[dict]:
                 row[k] = values[0]  # one seed: the run's own value (and type)
             else:
                 row[k] = float(np.mean(values)) if values else math.nan
-        failed = [r for r in members if not _ok(r)]
+        failed = [r for r in members if not run_ok(r)]
         if failed:
             row["status"], row["error"] = failed[0]["status"], failed[0]["error"]
         row["n_seeds"] = len(ok)

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from unsprung.fileio import write_bytes
+from unsprung.study.ensemble import run_ok
 from unsprung.study.report import (
     FINDING_KEYS,
     LABELS,
@@ -25,9 +26,8 @@ from unsprung.study.report import (
     by_case,
     display_name,
     doubts,
-    run_ok,
 )
-from unsprung.study.thesis import COLUMNS, ROW_CONTROLLER, full_car_table
+from unsprung.study.thesis import COLUMNS, CONTROLLER_ROW, full_car_table
 
 DPI = 150
 
@@ -58,7 +58,6 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
         return None
     plt = _plt()
     thesis = full_car_table(road, speed)
-    to_row = {v: k for k, v in ROW_CONTROLLER.items()}
     fig = plt.figure(figsize=(11, 7.5))
     grid = fig.add_gridspec(2, 4, height_ratios=[1.2, 1], hspace=0.45, wspace=0.35)
     ax = fig.add_subplot(grid[0, :])
@@ -69,7 +68,7 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
         mark = " ⚠" if doubts(group[c]) else ""
         ax.bar(pos, [group[c][k] / passive[k] for k in FINDING_KEYS], width,
                label=display_name(c) + mark, color=f"C{i}")  # fmt: skip
-        label = to_row.get(c)
+        label = CONTROLLER_ROW.get(c)
         if thesis and label:
             t = thesis[1]
             ref = [
@@ -96,7 +95,8 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
         )
         if thesis:
             ref = [
-                thesis[1][to_row[c]][COLUMNS.index(k)] if c in to_row else math.nan for c in names
+                thesis[1][CONTROLLER_ROW[c]][COLUMNS.index(k)] if c in CONTROLLER_ROW else math.nan
+                for c in names
             ]
             sub.plot(range(len(names)), ref, "k_", markersize=10, mew=2)
         sub.set_xticks(range(len(names)), [display_name(c) for c in names], rotation=60, fontsize=7)
@@ -112,7 +112,6 @@ def overview_png(groups: dict) -> bytes | None:
     if not scenarios or not controllers:
         return None
     plt = _plt()
-    to_row = {v: k for k, v in ROW_CONTROLLER.items()}
     size = (4 + 4.4 * len(controllers), 3 + 0.9 * len(scenarios))
     fig, axes = plt.subplots(2, 4, figsize=size, squeeze=False, layout="constrained")
     norm = _norm()
@@ -126,9 +125,9 @@ def overview_png(groups: dict) -> bytes | None:
             for b, c in enumerate(controllers):
                 if run_ok(g.get(c)):
                     ours[a, b] = g[c][k] / g["passive"][k]
-                if t and c in to_row:
+                if t and c in CONTROLLER_ROW:
                     i = COLUMNS.index(k)
-                    theirs[a, b] = t[1][to_row[c]][i] / t[1]["Nominal"][i]
+                    theirs[a, b] = t[1][CONTROLLER_ROW[c]][i] / t[1]["Nominal"][i]
         for row, (data, who) in enumerate(((ours, "ours"), (theirs, "thesis"))):
             ax = axes[row, j]
             image = ax.imshow(data, cmap="RdBu_r", norm=norm, aspect="auto")

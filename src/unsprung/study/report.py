@@ -18,10 +18,11 @@ from unsprung.study.ensemble import (
     UNDECIDED,
     Interval,
     paired_ratios,
+    run_ok,
     seed_means,
     verdict,
 )
-from unsprung.study.thesis import COLUMNS, ROW_CONTROLLER, ROWS, full_car_table
+from unsprung.study.thesis import COLUMNS, CONTROLLER_ROW, ROW_CONTROLLER, ROWS, full_car_table
 from unsprung.tables import markdown_table
 
 FINDING_KEYS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz")
@@ -51,10 +52,6 @@ def by_case(rows: list[dict]) -> dict[tuple[str, float], dict[str, dict]]:
     return out
 
 
-def run_ok(row: dict | None) -> bool:
-    return row is not None and row["status"] == "ok"
-
-
 def doubts(row: dict) -> list[str]:
     """Why a run is physically doubtful (empty when it is not): see :data:`LIFTOFF_DOUBT`."""
     out = []
@@ -69,7 +66,7 @@ def doubts(row: dict) -> list[str]:
 
 
 def display_name(controller: str) -> str:
-    label = {v: k for k, v in ROW_CONTROLLER.items()}.get(controller)
+    label = CONTROLLER_ROW.get(controller)
     return DISPLAY[label] if label else controller
 
 
@@ -151,7 +148,6 @@ def _section(
         if not run_ok(r):
             lines.append(f"- **{r['controller']} failed**: {r['error']}")
     thesis = full_car_table(road, speed)
-    to_label = {v: k for k, v in ROW_CONTROLLER.items()}
     ran = [c for c in group if run_ok(group[c])]
     # every controller that ran, the passive car first; the thesis's row below its own
     ran.sort(key=lambda c: c != "passive")
@@ -161,8 +157,8 @@ def _section(
         if c == "passive":
             values[-1] = None  # no control force
         rows.append([_flagged(c, group[c]), *map(_fmt, values)])
-        if thesis and c in to_label:
-            rows.append([f"*{display_name(c)} (thesis)*", *map(_fmt, thesis[1][to_label[c]])])
+        if thesis and c in CONTROLLER_ROW:
+            rows.append([f"*{display_name(c)} (thesis)*", *map(_fmt, thesis[1][CONTROLLER_ROW[c]])])
     title = f"thesis Table {thesis[0]} in italics" if thesis else "no thesis table here"
     seeds = " (means over seeds)" if n_seeds > 1 else ""
     lines += [
@@ -198,7 +194,6 @@ def _normalised_table(group, ran, thesis, ratios) -> list[str]:
     if "passive" not in ran or len(ran) < 2:
         return []
     passive = group["passive"]
-    to_label = {v: k for k, v in ROW_CONTROLLER.items()}
     rows = []
     for c in ran[1:]:
         spread = (ratios or {}).get(c, {})
@@ -207,10 +202,10 @@ def _normalised_table(group, ran, thesis, ratios) -> list[str]:
             for k in FINDING_KEYS
         ]
         rows.append([_flagged(c, group[c]), *cells])
-        if thesis and c in to_label:
+        if thesis and c in CONTROLLER_ROW:
             t = thesis[1]
             ratio = [
-                t[to_label[c]][COLUMNS.index(k)] / t["Nominal"][COLUMNS.index(k)]
+                t[CONTROLLER_ROW[c]][COLUMNS.index(k)] / t["Nominal"][COLUMNS.index(k)]
                 for k in FINDING_KEYS
             ]
             rows.append([f"*{display_name(c)} (thesis)*", *map(_fmt, ratio)])
@@ -282,10 +277,10 @@ def _physical_checks(group: dict[str, dict]) -> list[str]:
 
 def render_summary(rows: list[dict], settings, extra: dict) -> str:
     """The markdown report of a comparison (rows of every seed; tables of their means)."""
-    from unsprung.study.columns import CORNER_KEYS, KPI_KEYS, RUN_KEYS
+    from unsprung.study.columns import ROW_KEYS
 
     ratios = paired_ratios(rows, FINDING_KEYS)
-    means = seed_means(rows, (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS))
+    means = seed_means(rows, ROW_KEYS)
     groups = by_case(means)
     sections, found = [], []
     for (road, speed), group in groups.items():

@@ -339,11 +339,6 @@ def _check_runs(runs: list[dict], path: Path) -> None:
                 variant.spec()
             except InputError as exc:
                 fail("road", run["road"], exc)
-        for key, value in controller_params(run)[1].items():
-            if key != "c_a" and first(f"param.{key}", [run["controller"], value]):
-                law = get_law(run["controller"])
-                if key not in law.params:  # pragma: no cover - removed by _applicable
-                    fail(f"param.{key}", value, "no such parameter")
 
 
 def vehicle_params(run: dict) -> dict:

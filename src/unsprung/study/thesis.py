@@ -9,8 +9,9 @@ from __future__ import annotations
 
 COLUMNS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz", "e_c")
 ROWS = ("FRS", "STFT", "SH", "UNS", "Nominal")
-#: Our controller name for each thesis row.
+#: Our controller name for each thesis row, and the thesis row of each of those controllers.
 ROW_CONTROLLER = {"FRS": "frs", "STFT": "stft", "SH": "sh", "UNS": "uns", "Nominal": "passive"}
+CONTROLLER_ROW = {c: row for row, c in ROW_CONTROLLER.items()}
 
 QUARTER_CAR = {
     "bump": {
