@@ -10,7 +10,7 @@
 
 Writes a Markdown section (``--page``), and prints it.
 
-    python scripts/beyond_study.py [--seeds 8] [--page docs/beyond-the-thesis-results.md]
+    python scripts/beyond_study.py [--seeds 8] [--realistic] [--page FILE.md]
 """
 
 from __future__ import annotations
@@ -22,14 +22,15 @@ import tempfile
 import time
 from pathlib import Path
 
+from unsprung.car.config import SimConfig
 from unsprung.study.compare import CompareSettings, run_compare
 from unsprung.study.ensemble import paired_ratios, seed_means
 from unsprung.study.quarter import run_study
 
 THESIS_LAWS = ("sh", "uns", "frs", "stft")
-NEW_LAWS = ("sh-uns-gh", "blend", "mixed-lp")
+NEW_LAWS = ("sh-uns-gh", "blend", "mixed-lp", "h2")
 RIG_ROWS = ("SH [sh]", "UNS [uns]", "FRS [frs]", "STFT [stft]", "LQR [lqr]",
-            "SH/UNS/GH [sh-uns-gh]", "blend [blend]", "mixed LP [mixed-lp]")  # fmt: skip
+            "SH/UNS/GH [sh-uns-gh]", "blend [blend]", "mixed LP [mixed-lp]", "H2 [h2]")  # fmt: skip
 
 
 def rig_section(out: Path) -> list[str]:
@@ -50,25 +51,28 @@ def rig_section(out: Path) -> list[str]:
     return [*lines, ""]
 
 
-def car_section(seeds: int, out: Path) -> list[str]:
+def car_section(seeds: int, out: Path, realistic: bool) -> list[str]:
     laws = ("passive", *THESIS_LAWS, *NEW_LAWS)
+    config = SimConfig(sensing="realistic", actuator_lag_s=0.01) if realistic else SimConfig()
     t = time.perf_counter()
-    settings = CompareSettings(out=out, rrd=False, controllers=laws, seeds=seeds)
+    settings = CompareSettings(out=out, rrd=False, controllers=laws, seeds=seeds, config=config)
     rows = run_compare(settings).rows
     print(f"full car: {len(rows)} runs in {time.perf_counter() - t:.0f} s", flush=True)
     keys = ("vdv_v", "sigma_fz", "e_c")
     ratios = paired_ratios(rows, keys)
     means = {(m["road"], m["speed_kmh"], m["controller"]): m for m in seed_means(rows, keys)}
     cases = sorted({(r["road"], r["speed_kmh"]) for r in rows}, key=lambda c: (c[1], c[0]))
-    lines = [
-        "## Full car, ideal sensing",
-        "",
-        f"The default comparison's 8 scenarios with {seeds} road seeds each (every law on the"
-        " same seeds), means over seeds. Goal per scenario: VDV_v ≤ 0.90 × the best thesis"
-        " law's, σ_Fz not above passive's (the upper end of the 95 % interval of the ratio to"
-        " passive ≤ 1) and e_c not above UNS's.",
-        "",
-    ]
+    if realistic:
+        title = "## Full car, realistic sensing and a 10 ms actuator"
+        goal = ("Goal per scenario: VDV_v below the best thesis law's under the same sensing and"
+                " actuator (`--sensing realistic --actuator-lag 0.01`).")  # fmt: skip
+    else:
+        title = "## Full car, ideal sensing"
+        goal = ("Goal per scenario: VDV_v ≤ 0.90 × the best thesis law's, σ_Fz not above"
+                " passive's (the upper end of the 95 % interval of the ratio to passive ≤ 1)"
+                " and e_c not above UNS's.")  # fmt: skip
+    lines = [title, "", f"The default comparison's 8 scenarios with {seeds} road seeds each"
+             " (every law on the same seeds), means over seeds. " + goal, ""]  # fmt: skip
     for law in NEW_LAWS:
         header = (
             "| scenario | VDV_v / best thesis law | σ_Fz / passive (95 % interval) | e_c / UNS's"
@@ -80,12 +84,13 @@ def car_section(seeds: int, out: Path) -> list[str]:
             vdv = means[(*case, law)]["vdv_v"] / best
             sig = ratios[(*case, law)]["sigma_fz"]
             e_c = means[(*case, law)]["e_c"] / means[(*case, "uns")]["e_c"]
-            ok = vdv <= 0.90 and sig.high <= 1.0 and e_c <= 1.0
+            ok = vdv < 1.0 if realistic else (vdv <= 0.90 and sig.high <= 1.0 and e_c <= 1.0)
             met += ok
             lines.append(f"| {case[0]} {float(case[1]):g} km/h | {vdv:.3f} | {sig.mean:.3f}"
                          f" [{sig.low:.3f}, {sig.high:.3f}] | {e_c:.3f} |"
                          f" {'met' if ok else 'missed'} |")  # fmt: skip
-        lines += ["", f"Goal met on {met} of {len(cases)} scenarios (7 asked).", ""]
+        asked = 6 if realistic else 7
+        lines += ["", f"Goal met on {met} of {len(cases)} scenarios ({asked} asked).", ""]
     return lines
 
 
@@ -94,9 +99,17 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=8)
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--page", type=Path, help="write the section to this file")
+    ap.add_argument(
+        "--realistic",
+        action="store_true",
+        help="also the full car with realistic sensing and a 10 ms actuator",
+    )
     args = ap.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="beyond_"))
-    text = "\n".join(rig_section(out / "qc") + car_section(args.seeds, out / "car"))
+    lines = rig_section(out / "qc") + car_section(args.seeds, out / "car", realistic=False)
+    if args.realistic:
+        lines += car_section(args.seeds, out / "car-realistic", realistic=True)
+    text = "\n".join(lines)
     print(text)
     if args.page:
         from unsprung.fileio import write_text

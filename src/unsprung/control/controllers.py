@@ -16,6 +16,7 @@ import numpy as np
 
 from unsprung.control import laws
 from unsprung.control.estimators import LinearPredictionEstimator, STFTEstimator
+from unsprung.control.h2 import design_for_holding, design_h2, discrete_filters
 from unsprung.control.lqr import design_lqr
 from unsprung.control.state import CornerState
 from unsprung.linear.quarter_car import QuarterCar, crossovers_hz
@@ -122,6 +123,60 @@ class LQR(Controller):
         k = self.gains
         x = (s.stroke, s.zs_dot, s.tyre_defl, s.zu_dot)
         return -(k[:, 0] * x[0] + k[:, 1] * x[1] + k[:, 2] * x[2] + k[:, 3] * x[3])
+
+
+class H2(Controller):
+    """H2-optimal full-state law on weighted comfort (:mod:`unsprung.control.h2`), per corner.
+
+    Each corner's gain is designed on its own quarter car; the weighting filters run inside
+    the law on the sensed sprung acceleration (one physics step old, as sensed) and tyre
+    deflection. With ``q_rh`` None, each corner's ``q_rh`` is the one that holds its
+    tyre-deflection power at ``holding_ratio`` × its passive value (the road-holding
+    constraint).
+    """
+
+    name = "h2"
+    mode_names = ("H2",)
+
+    def __init__(self, corners, **params):
+        # the designs first: the base constructor resets, and resetting discretises them
+        weighting, q_c, r_f = params["weighting"], params["q_c"], params["r_F"]
+        if params["q_rh"] is None:
+            ratio = params["holding_ratio"]
+            self.designs = [design_for_holding(c, weighting, q_c, r_f, ratio) for c in corners]
+        else:
+            self.designs = [design_h2(c, weighting, q_c, params["q_rh"], r_f) for c in corners]
+        gains = np.array([d.k for d in self.designs])  # (n_corner, 4 + n_w)
+        self._k_plant, self._k_filter = gains[:, :4], gains[:, 4:]
+        super().__init__(corners, **params)
+
+    def reset(self, n_sim, dt_control, mode=None, f_est=None):
+        super().reset(n_sim, dt_control, mode, f_est)
+        self._fastest_checked = False  # at the first step: the base constructor resets too
+        # the filters are the same on every corner (only the gains differ)
+        self._phi, self._gamma = discrete_filters(self.designs[0], dt_control)
+        self._x_w = np.zeros((n_sim, self.n_corner, self._phi.shape[0]))
+
+    def _check_sampling(self):
+        fastest = max(float(np.abs(np.linalg.eigvals(d.closed_loop())).max()) for d in self.designs)
+        if fastest * self.dt_control > 1.0:
+            # a continuous design sampled this slowly is no longer the design, and may be
+            # unstable (the J-band weights at 1 ms: a 3300 rad/s pole)
+            raise ValueError(
+                f"h2: the design's fastest closed-loop pole ({fastest:.0f} rad/s) is too fast for"
+                f" a {self.dt_control * 1e3:g} ms control period (needs |s|·Δt ≤ 1); raise r_F"
+            )
+        self._fastest_checked = True
+
+    def force(self, s):
+        if not self._fastest_checked:
+            self._check_sampling()
+        # the filters first: the sensed acceleration is the mean over the last step
+        u = np.stack((s.zs_ddot, s.tyre_defl), axis=-1)
+        self._x_w = self._x_w @ self._phi.T + u @ self._gamma.T
+        k = self._k_plant
+        f = -(k[:, 0] * s.stroke + k[:, 1] * s.zs_dot + k[:, 2] * s.tyre_defl + k[:, 3] * s.zu_dot)
+        return f - np.einsum("scw,cw->sc", self._x_w, self._k_filter)
 
 
 class SemiActive(Controller):

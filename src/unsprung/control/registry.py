@@ -87,6 +87,38 @@ LAWS: dict[str, LawSpec] = {
             },
         ),
         LawSpec(
+            "h2",
+            c.H2,
+            "active",
+            "H2-optimal full-state law on ISO-weighted comfort with a road-holding constraint"
+            " (issue 17)",
+            ("stroke", "zs_dot", "zs_ddot", "tyre_defl", "zu_dot"),
+            {
+                "weighting": Param(
+                    "wv",
+                    "-",
+                    "comfort weighting: wv (Zuo-Nayfeh Wk, as VDV_v), wk (ISO 2631-1 Wk),"
+                    " j-bands (the thesis's J_c / J_rh bands)",
+                ),
+                "q_c": Param(1.0, "s^4/m^2", "weight on the weighted sprung acceleration squared"),
+                "q_rh": Param(
+                    None, "1/m^2", "weight on tyre deflection squared; default: from holding_ratio"
+                ),
+                "holding_ratio": Param(
+                    1.0,
+                    "-",
+                    "road-holding constraint: tyre-deflection power over the corner's passive"
+                    " one under a white road velocity (sets q_rh per corner)",
+                ),
+                "r_F": Param(
+                    1.0e-7,
+                    "1/N^2",
+                    "weight on control force squared (1e-7: RMS force 0.72 x UNS's on the"
+                    " Table 3.2 quarter car, scripts/h2_front.py)",
+                ),
+            },
+        ),
+        LawSpec(
             "frs",
             c.FRSMixed,
             "mixed",

@@ -1,6 +1,6 @@
 """Quarter-car frequency responses of any registered law: analytic or from the MuJoCo rig.
 
-Analytic responses exist for the linear laws (passive, sh, gh, hybrid, uns) and for LQR;
+Analytic responses exist for the linear laws (passive, sh, gh, hybrid, uns), LQR and H2;
 the rig's come from a chirp (:func:`unsprung.quarter.inputs.chirp`) through the FFT-ratio
 estimator of :mod:`unsprung.linear.frf`, reduced to 1/24-octave bands. Magnitudes are of the
 response to road displacement: sprung and unsprung acceleration in 1/s², sprung
@@ -50,10 +50,13 @@ def lqr_response(qc: QuarterCar, f_hz: np.ndarray, **params) -> dict[str, np.nda
 def analytic_response(
     name: str, f_hz: np.ndarray, qc: QuarterCar = IWM, **params
 ) -> dict[str, np.ndarray]:
-    """Magnitudes of the exact responses of a linear law (or LQR)."""
+    """Magnitudes of the exact responses of a linear law (or LQR, or H2)."""
     get_law(name)
     if name == "lqr":
         return lqr_response(qc, f_hz, **params)
+    if name == "h2":
+        response = build_controller("h2", [qc], **params).designs[0].frequency_response(f_hz)
+        return {k: np.abs(response[k]) for k in RESPONSES}
     if name not in LINEAR_LAWS:
         raise InputError(
             f"controller {name!r} switches or saturates and has no analytic response;"

@@ -112,7 +112,7 @@ GROUPS = {
         [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"), Variant("STFT", "stft")],
     ),
     "fig_beyond_the_thesis": (
-        "Beyond the thesis: SH/UNS/GH switching, the SH/UNS blend, a windowless estimator",
+        "Beyond the thesis: SH/UNS/GH switching, the SH/UNS blend, a windowless estimator, H2",
         [
             PASSIVE,
             Variant("SH", "sh"),
@@ -121,6 +121,7 @@ GROUPS = {
             Variant("SH/UNS/GH", "sh-uns-gh"),
             Variant("blend", "blend"),
             Variant("mixed LP", "mixed-lp"),
+            Variant("H2", "h2"),
         ],
     ),  # fmt: skip
 }

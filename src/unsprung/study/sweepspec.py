@@ -65,7 +65,7 @@ FIELDS = {
     "c_a": None,  # the controllers' default, 800 N·s/m (Table 3.2)
 }
 #: Laws without an active gain c_a.
-NO_C_A = frozenset({"passive", "lqr"})
+NO_C_A = frozenset({"passive", "lqr", "h2"})
 #: Fields that set the model and the SimConfig: every car of a task shares them.
 MODEL_FIELDS = ("vehicle", "tyre", "timestep", "sensing", "actuator_lag_s")
 DEFAULT_BATCH_SIZE = 20
