@@ -130,8 +130,8 @@ def page() -> str:
         f" {comfort[0]:.3f} (J_rh {comfort[1]:.3f}); with J_rh ≤ 1.00 its best J_c is"
         + (f" {best[0]:.3f} (q_rh {best[2]:.3g}, r_F {best[3]:.3g})." if best else " none.")
         + " The LQR minimises a white-road-velocity cost, not these band-limited indices, so"
-        " its front is not the bound of a law designed for them (the issue's H2 law on the"
-        " ISO-weighted comfort is still to do).",
+        " its front is not the bound of a law designed for them: the H2 law with the J-band"
+        " weights is (scripts/h2_front.py).",
         "",
     ]
     return "\n".join(lines)

@@ -8,7 +8,8 @@
   new law and scenario the goal "VDV_v at most 0.90 × the best of SH, UNS, FRS and STFT,
   σ_Fz not above passive's (the 95 % interval over seeds) and e_c not above UNS's".
 
-Writes a Markdown section (``--page``), and prints it.
+Writes a Markdown section (``--page``), and prints it; copies the rig's performance plane of
+the new laws to docs/figures/plane_beyond_the_thesis.png.
 
     python scripts/beyond_study.py [--seeds 8] [--realistic] [--page FILE.md]
 """
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import shutil
 import sys
 import tempfile
 import time
@@ -27,6 +29,8 @@ from unsprung.study.compare import CompareSettings, run_compare
 from unsprung.study.ensemble import paired_ratios, seed_means
 from unsprung.study.quarter import run_study
 
+#: The rig's performance plane of the new laws, copied from the qc study's output.
+FIGURE = Path("docs/figures/plane_beyond_the_thesis.png")
 THESIS_LAWS = ("sh", "uns", "frs", "stft")
 NEW_LAWS = ("sh-uns-gh", "blend", "mixed-lp", "h2")
 RIG_ROWS = ("SH [sh]", "UNS [uns]", "FRS [frs]", "STFT [stft]", "LQR [lqr]",
@@ -38,8 +42,11 @@ def rig_section(out: Path) -> list[str]:
     run_study(out, progress=lambda *a, **k: None)
     print(f"qc study in {time.perf_counter() - t:.0f} s", flush=True)
     rows = {r["point"]: r for r in csv.DictReader((out / "planes.csv").open())}
+    FIGURE.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(out / "plane_beyond_the_thesis.png", FIGURE)
     lines = ["## Quarter-car rig", "", "`unsprung qc study`, `planes.csv` (MuJoCo rig, chirp"
              " responses, relative to passive). Goal: J_c ≤ 0.60 with J_rh ≤ 1.00.", "",
+             f"![rig plane](figures/{FIGURE.name})", "",
              "| law | J_c | J_rh | goal |", "| --- | --- | --- | --- |"]  # fmt: skip
     for label in RIG_ROWS:
         row = rows.get(f"{label} (rig)")

@@ -4,10 +4,10 @@ The law ``h2`` (``unsprung.control.h2``) is the optimum over all causal laws tha
 state, for a road of white velocity, of ``E[q_c y_c² + q_rh y_rh² + r_F F²]``. Sweeping its
 road-holding constraint (``holding_ratio``) traces the front of what any law can reach:
 
-- **ISO-weighted** (``weighting = wv``, the law's default, r_F = 1e-7): comfort is the power
-  of the Wv-weighted sprung acceleration (what VDV_v weights), road holding the power of the
-  tyre deflection (σ_Fz²), both relative to the passive car's under the same road; the
-  thesis's laws at c_a = 800 N·s/m are points in the same plane.
+- **ISO-weighted** (``weighting = wv`` and RMS force at UNS's, the law's defaults): comfort
+  is the power of the Wv-weighted sprung acceleration (what VDV_v weights), road holding the
+  power of the tyre deflection (σ_Fz²), both relative to the passive car's under the same
+  road; the thesis's laws at c_a = 800 N·s/m are points in the same plane.
 - **The thesis's J indices** (``weighting = j-bands``, r_F = 1e-4): J_c (sprung
   acceleration 1–20 Hz) and J_rh (tyre deflection 1–30 Hz) of each design's exact closed
   loop, against the per-tone SH/UNS and SH/UNS/GH oracles of scripts/beyond_limits.py.
@@ -28,7 +28,13 @@ import numpy as np
 from scipy.optimize import brentq
 
 from unsprung.control.controllers import tone_costs
-from unsprung.control.h2 import _output_powers, augment, design_for_holding, h2_indices
+from unsprung.control.h2 import (
+    _output_powers,
+    augment,
+    design_for_constraints,
+    design_for_holding,
+    h2_indices,
+)
 from unsprung.linear.quarter_car import IWM, frequency_response
 from unsprung.metrics.kpi import BAND_COMFORT, BAND_ROAD_HOLDING, performance_index
 
@@ -42,7 +48,7 @@ def iso_front() -> tuple[list[dict], dict[str, dict]]:
     """The ISO-weighted front (per holding ratio) and the thesis's laws in its plane."""
     front = []
     for ratio in RATIOS:
-        design = design_for_holding(IWM, "wv", 1.0, R_F["wv"], float(ratio))
+        design = design_for_constraints(IWM, "wv", 1.0, float(ratio), 1.0, R_F["wv"])
         front.append({"ratio": float(ratio), **h2_indices(IWM, design)})
     plant = augment(IWM, "wv")
     zero = np.zeros(plant.a.shape[0])
@@ -118,6 +124,7 @@ def draw(iso, points, jf, path: Path) -> None:
         r = frequency_response(IWM, F, law)
         j_c, j_rh = j_indices({"sprung_acc": r.sprung_acc, "tyre_defl": r.tyre_defl})
         ax2.plot(j_rh, j_c, "o", label=law.upper())
+    ax2.plot(1, 1, "s", color="grey", label="passive")
     ax2.axhline(0.60, color="grey", lw=0.8)
     ax2.axvline(1.00, color="grey", lw=0.8)
     ax2.set(xscale="log", xlabel="J_rh", ylabel="J_c", ylim=(0, 1.6),
@@ -135,6 +142,10 @@ def page(iso, points, jf) -> str:
     f_iso = at_holding(iso, "holding", "force_rms")
     uns = points["uns"]
     unlimited = h2_indices(IWM, design_for_holding(IWM, "wv", 1.0, 1e-13, 1.0))
+    at_uns = h2_indices(
+        IWM, design_for_constraints(IWM, "wv", 1.0, points["uns"]["holding"], 1.0, R_F["wv"])
+    )
+    gain = 100 * (1 - math.sqrt(unlimited["comfort"] / uns["comfort"]))
     j_c = at_holding(jf, "J_rh", "J_c")
     lo = brentq(lambda mu: oracle(("sh", "uns", "gh"), mu)[1] - 1.0, 0.01, 50.0)
     o_c = oracle(("sh", "uns", "gh"), lo)[0]
@@ -164,11 +175,16 @@ def page(iso, points, jf) -> str:
         f" all but unbounded (r_F = 1e-13, {unlimited['force_rms']:.1f} × UNS's); UNS has"
         f" {uns['comfort']:.3f} (RMS {math.sqrt(uns['comfort']):.3f}) at"
         f" {uns['holding']:.2f} × passive's road holding. So H2 has UNS's comfort with"
-        " passive's road holding — the thesis's aim (§7.1) — and no law, whatever its force,"
-        " is better than UNS in weighted RMS acceleration by more than"
-        f" {100 * (1 - math.sqrt(unlimited['comfort'] / uns['comfort'])):.1f} % while keeping"
-        " passive's road holding. On this quarter car the full-car goal (VDV_v ≤ 0.90 × the"
-        " best thesis law's with σ_Fz not above passive's) is out of reach of any law. The"
+        " passive's road holding — the thesis's aim (§7.1) — and no law, even at"
+        f" {unlimited['force_rms']:.0f} × UNS's RMS force, is better than UNS in weighted RMS"
+        f" acceleration by more than {gain:.1f} %"
+        " while keeping passive's road holding (the bound converges as r_F → 0: 0.7595 at"
+        " 1e-12, 0.7587 at 1e-13). Where UNS's road holding is allowed, H2 reaches"
+        f" {at_uns['comfort']:.3f} (RMS {math.sqrt(at_uns['comfort']):.3f}) at"
+        f" {at_uns['force_rms']:.2f} × UNS's force: the room is in trading road holding, not"
+        " in comfort at fixed road holding. On this quarter car the full-car goal"
+        " (VDV_v ≤ 0.90 × the best thesis law's with σ_Fz not above passive's) is out of"
+        " reach of any law. The"
         " full car differs (coupled corners, bump stops, potholes that are not Gaussian), so"
         " this explains the missed goal; it does not prove it there.",
         f"- **The thesis's J indices**: the H2 front of the J-band weights reaches J_c = {j_c:.3f}",

@@ -799,6 +799,39 @@ MUTANTS: list[Mutant] = [
         "cos = np.divide(self._num, self._den,",
         ("tests/test_three_mode.py",),
     ),
+    Mutant(
+        "h2-filter-reads-the-tyre",
+        "the H2 law feeds its comfort filter the tyre deflection and its road-holding filter"
+        " the acceleration",
+        "src/unsprung/control/controllers.py",
+        "u = np.stack((s.zs_ddot, s.tyre_defl), axis=-1)",
+        "u = np.stack((s.tyre_defl, s.zs_ddot), axis=-1)",
+        ("tests/test_h2.py",),
+    ),
+    Mutant(
+        "h2-no-holding-weight",
+        "the H2 design drops the road-holding term from its state weight",
+        "src/unsprung/control/h2.py",
+        "q = q_c * np.outer(p.c_c, p.c_c) + q_rh * np.outer(p.c_rh, p.c_rh)",
+        "q = q_c * np.outer(p.c_c, p.c_c)",
+        ("tests/test_h2.py",),
+    ),
+    Mutant(
+        "h2-filter-hold-without-dt",
+        "the weighting filters' hold forgets the period on the input matrix",
+        "src/unsprung/control/h2.py",
+        "block[:n_w, n_w:] = b * dt",
+        "block[:n_w, n_w:] = b",
+        ("tests/test_h2.py",),
+    ),
+    Mutant(
+        "h2-uns-reference-sign",
+        "the H2 indices take UNS's force reference with the wrong sign (Groundhook's)",
+        "src/unsprung/control/h2.py",
+        "uns_gain[3] = qc.c_a  # F = −c_a ż_u",
+        "uns_gain[3] = -qc.c_a  # F = −c_a ż_u",
+        ("tests/test_h2.py",),
+    ),
 ]
 
 

@@ -7,7 +7,11 @@ the wheel-centre surface under it does not fall, and the fastest fall of a tyre 
 1 ms at both steps: a tread falling freely for a step unloads faster the longer the step,
 a load the road and the hub's motion take away falls at the same rate at any step.
 
-    python scripts/tyre_convergence.py [--roads …] [--controllers …] [--speed KMH]
+    python scripts/tyre_convergence.py [--roads …] [--controllers …] [--speed KMH] [--ladder]
+
+``--ladder`` also runs 0.5 and 0.125 ms and prints, per step, a_peak, when it happens and
+the deepest bump-stop overtravel: whether the finer steps agree among themselves, and
+which event sets the peak at each.
 """
 
 from __future__ import annotations
@@ -43,14 +47,32 @@ def fastest_fall_kn_per_ms(run) -> float:
     return float(np.max(f_z[:-1] - f_z[1:])) / 1e3
 
 
+def fine_config(timestep: float) -> SimConfig:
+    """The default set-up at another physics step (driver and checks at the same rates)."""
+    per_ms = int(round(1e-3 / timestep))
+    return SimConfig(timestep=timestep, driver_every=20 * per_ms, check_every=100 * per_ms)
+
+
+def ladder(road, speed: float, controllers) -> None:
+    """a_peak, its time and the deepest overtravel at 1, 0.5, 0.25 and 0.125 ms."""
+    for timestep in (1e-3, 5e-4, 2.5e-4, 1.25e-4):
+        runs = simulate_batch(road, speed, controllers, config=fine_config(timestep))
+        for law, run in zip(controllers, runs, strict=True):
+            t_peak = int(np.argmax(np.abs(run.trace.a_z))) * run.trace.dt
+            print(f"{road.name[8:]:<18} {law:<8} {timestep * 1e3:6.3f} ms"
+                  f"  a_peak {run.kpis['a_peak']:8.4f} at {t_peak:7.4f} s"
+                  f"  overtravel {run.kpis['overtravel_max_m'] * 1e3:5.1f} mm")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--roads", nargs="+", default=["gerotek_potholes", "gerotek_fatigue"])
     parser.add_argument("--controllers", nargs="+", default=["passive", "uns"])
     parser.add_argument("--speed", type=float, default=60.0)
+    parser.add_argument("--ladder", action="store_true", help="also 0.5 and 0.125 ms")
     args = parser.parse_args()
     coarse = SimConfig()
-    fine = SimConfig(timestep=2.5e-4, driver_every=80, check_every=400)
+    fine = fine_config(2.5e-4)
     print(
         f"{'road':<18} {'law':<8} {'KPI':<9} {'1 ms':>9} {'0.25 ms':>9} {'ratio':>7}"
         "  drops  fastest fall 1 ms / 0.25 ms (kN/ms)"
@@ -66,6 +88,9 @@ def main() -> None:
                 a, b = r1.kpis[key], r4.kpis[key]
                 tail = f"  {drops:5d}  {fall}" if i == 0 else ""
                 print(f"{name[8:]:<18} {law:<8} {key:<9} {a:9.4f} {b:9.4f} {a / b:7.4f}{tail}")
+    if args.ladder:
+        for name in args.roads:
+            ladder(load_road(name), args.speed, args.controllers)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ from unsprung.control.h2 import (
     design_h2,
     discrete_filters,
     h2_indices,
+    sampled_radius,
 )
 from unsprung.control.registry import build_controller
 from unsprung.control.state import CornerState
@@ -130,13 +131,16 @@ def test_h2_on_the_rig_matches_its_closed_loop(weighting):
         assert abs(ratio[worst] - 1) < 0.03, (weighting, key, f[sel][worst], ratio[worst])
 
 
-def test_a_design_too_fast_for_the_control_period_is_refused():
+def test_a_design_unstable_at_its_control_period_is_refused():
     # the J-band design at r_F = 1e-4 has a 3300 rad/s closed-loop pole: fine at 0.25 ms
-    # (the rig test above), unstable when sampled at 1 ms
+    # (the rig test above), unstable when held over 1 ms (the rig diverges in 34 ms); the
+    # default design's 580 rad/s pole is stable at 1 ms (the qc study's rig row)
     controller = build_controller("h2", [IWM], weighting="j-bands", r_F=1e-4)
     state = CornerState.zeros(1, 1)
     controller.reset(1, 2.5e-4)
     assert controller(state).shape == (1, 1)
     controller.reset(1, 1e-3)
-    with pytest.raises(ValueError, match="too fast for a 1 ms control period"):
+    with pytest.raises(ValueError, match="unstable with its force held over a 1 ms"):
         controller(state)
+    assert sampled_radius(controller.designs[0], 1e-3) > 1.5
+    assert sampled_radius(build_controller("h2", [IWM]).designs[0], 1e-3) < 1.0

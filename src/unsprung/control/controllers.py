@@ -16,7 +16,12 @@ import numpy as np
 
 from unsprung.control import laws
 from unsprung.control.estimators import LinearPredictionEstimator, STFTEstimator
-from unsprung.control.h2 import design_for_holding, design_h2, discrete_filters
+from unsprung.control.h2 import (
+    design_for_constraints,
+    design_h2,
+    discrete_filters,
+    sampled_radius,
+)
 from unsprung.control.lqr import design_lqr
 from unsprung.control.state import CornerState
 from unsprung.linear.quarter_car import QuarterCar, crossovers_hz
@@ -132,7 +137,8 @@ class H2(Controller):
     the law on the sensed sprung acceleration (one physics step old, as sensed) and tyre
     deflection. With ``q_rh`` None, each corner's ``q_rh`` is the one that holds its
     tyre-deflection power at ``holding_ratio`` × its passive value (the road-holding
-    constraint).
+    constraint) and, unless ``force_ratio`` is None, its ``r_F`` the one that holds its RMS
+    force at ``force_ratio`` × UNS's at the corner's ``c_a`` (the effort constraint).
     """
 
     name = "h2"
@@ -140,10 +146,13 @@ class H2(Controller):
 
     def __init__(self, corners, **params):
         # the designs first: the base constructor resets, and resetting discretises them
-        weighting, q_c, r_f = params["weighting"], params["q_c"], params["r_F"]
+        weighting, q_c, r_f = params["weighting"], float(params["q_c"]), float(params["r_F"])
         if params["q_rh"] is None:
-            ratio = params["holding_ratio"]
-            self.designs = [design_for_holding(c, weighting, q_c, r_f, ratio) for c in corners]
+            holding, force = float(params["holding_ratio"]), params["force_ratio"]
+            force = None if force is None else float(force)
+            self.designs = [
+                design_for_constraints(c, weighting, q_c, holding, force, r_f) for c in corners
+            ]
         else:
             self.designs = [design_h2(c, weighting, q_c, params["q_rh"], r_f) for c in corners]
         gains = np.array([d.k for d in self.designs])  # (n_corner, 4 + n_w)
@@ -152,24 +161,25 @@ class H2(Controller):
 
     def reset(self, n_sim, dt_control, mode=None, f_est=None):
         super().reset(n_sim, dt_control, mode, f_est)
-        self._fastest_checked = False  # at the first step: the base constructor resets too
+        self._sampling_checked = False  # at the first step: the base constructor resets too
         # the filters are the same on every corner (only the gains differ)
         self._phi, self._gamma = discrete_filters(self.designs[0], dt_control)
         self._x_w = np.zeros((n_sim, self.n_corner, self._phi.shape[0]))
 
     def _check_sampling(self):
-        fastest = max(float(np.abs(np.linalg.eigvals(d.closed_loop())).max()) for d in self.designs)
-        if fastest * self.dt_control > 1.0:
-            # a continuous design sampled this slowly is no longer the design, and may be
-            # unstable (the J-band weights at 1 ms: a 3300 rad/s pole)
+        radius = max(sampled_radius(d, self.dt_control) for d in self.designs)
+        if radius >= 1.0:
+            # a continuous design held over too long a period is unstable (the J-band
+            # weights at 1 ms: radius 2.0)
             raise ValueError(
-                f"h2: the design's fastest closed-loop pole ({fastest:.0f} rad/s) is too fast for"
-                f" a {self.dt_control * 1e3:g} ms control period (needs |s|·Δt ≤ 1); raise r_F"
+                f"h2: the design is unstable with its force held over a"
+                f" {self.dt_control * 1e3:g} ms control period (spectral radius {radius:.3f});"
+                " raise r_F or shorten the control period"
             )
-        self._fastest_checked = True
+        self._sampling_checked = True
 
     def force(self, s):
-        if not self._fastest_checked:
+        if not self._sampling_checked:
             self._check_sampling()
         # the filters first: the sensed acceleration is the mean over the last step
         u = np.stack((s.zs_ddot, s.tyre_defl), axis=-1)

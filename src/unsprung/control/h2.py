@@ -37,6 +37,7 @@ under the same road.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -144,6 +145,8 @@ class H2Design:
 
     plant: Augmented
     k: np.ndarray
+    q_rh: float
+    r_f: float
 
     def closed_loop(self) -> np.ndarray:
         return self.plant.a - np.outer(self.plant.b, self.k)
@@ -190,7 +193,7 @@ def design_h2(qc: QuarterCar, weighting: str, q_c: float, q_rh: float, r_f: floa
     if r <= 0:
         raise ValueError(f"h2: the input weight r_F must be positive, got {r_f!r}")
     sol = scipy.linalg.solve_continuous_are(p.a, p.b[:, None], q, np.array([[r]]), s=n[:, None])
-    design = H2Design(p, (p.b @ sol + n) / r)
+    design = H2Design(p, (p.b @ sol + n) / r, float(q_rh), float(r_f))
     check_stable(design.closed_loop(), "h2 closed loop")
     return design
 
@@ -248,6 +251,43 @@ def design_for_holding(
     return design_h2(qc, weighting, q_c, 10.0**log_q_rh, r_f)
 
 
+@functools.lru_cache(maxsize=64)
+def design_for_constraints(
+    qc: QuarterCar,
+    weighting: str,
+    q_c: float,
+    holding_ratio: float,
+    force_ratio: float | None,
+    r_f: float,
+) -> H2Design:
+    """The design that meets both constraints on ``qc``: road-holding power ``holding_ratio``
+    × passive's (by q_rh) and RMS force ``force_ratio`` × UNS's (by r_F; with None, ``r_f``
+    is kept). Alternates the two one-dimensional solves (q_rh for r_F, then r_F for q_rh)
+    until r_F moves by less than 0.01 % (a few rounds: the two barely interact). Cached: a
+    study builds the same corner's law once per batch."""
+    if force_ratio is None:
+        return design_for_holding(qc, weighting, q_c, r_f, holding_ratio)
+    if not np.isfinite(force_ratio) or force_ratio <= 0:
+        raise ValueError(f"h2: force_ratio must be positive, got {force_ratio!r}")
+    log_r_f = math.log10(r_f)
+    for _ in range(20):
+        q_rh = design_for_holding(qc, weighting, q_c, 10.0**log_r_f, holding_ratio).q_rh
+
+        def excess(log_r: float, q_rh=q_rh) -> float:
+            design = design_h2(qc, weighting, q_c, q_rh, 10.0**log_r)
+            return h2_indices(qc, design)["force_rms"] - force_ratio
+
+        # r_F from 1e-12 (the Riccati solution is still well conditioned) to 10 (no force)
+        if excess(-12.0) <= 0:
+            new = -12.0  # the force stays below the limit however cheap it is
+        else:
+            new = scipy.optimize.brentq(excess, -12.0, 1.0, xtol=1e-6)
+        if abs(new - log_r_f) < math.log10(1.0001):
+            break
+        log_r_f = new
+    return design_for_holding(qc, weighting, q_c, 10.0**new, holding_ratio)
+
+
 def discrete_filters(design: H2Design, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact zero-order-hold discretisation of the design's weighting filters, read by the
     law from measured ``(z̈_s, z_u − z_r)`` held over a control period ``dt``:
@@ -265,3 +305,16 @@ def discrete_filters(design: H2Design, dt: float) -> tuple[np.ndarray, np.ndarra
     block[:n_w, n_w:] = b * dt
     e = scipy.linalg.expm(block)
     return e[:n_w, :n_w], e[:n_w, n_w:]
+
+
+def sampled_radius(design: H2Design, dt: float) -> float:
+    """Spectral radius of the design's loop with its force held over periods ``dt``: the
+    augmented plant's zero-order hold ``(A_d, B_d)`` and ``A_d − B_d K``; below 1 the
+    sampled loop is stable (the continuous design's own check does not see the hold)."""
+    p = design.plant
+    n = design.k.size
+    block = np.zeros((n + 1, n + 1))
+    block[:n, :n] = p.a * dt
+    block[:n, n] = p.b * dt
+    e = scipy.linalg.expm(block)
+    return float(np.abs(np.linalg.eigvals(e[:n, :n] - np.outer(e[:n, n], design.k))).max())

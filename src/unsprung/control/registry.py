@@ -110,11 +110,17 @@ LAWS: dict[str, LawSpec] = {
                     "road-holding constraint: tyre-deflection power over the corner's passive"
                     " one under a white road velocity (sets q_rh per corner)",
                 ),
+                "force_ratio": Param(
+                    1.0,
+                    "-",
+                    "effort constraint: RMS force over UNS's at the corner's c_a under the"
+                    " same road (sets r_F per corner); None: r_F as given",
+                ),
                 "r_F": Param(
                     1.0e-7,
                     "1/N^2",
-                    "weight on control force squared (1e-7: RMS force 0.72 x UNS's on the"
-                    " Table 3.2 quarter car, scripts/h2_front.py)",
+                    "weight on control force squared, when force_ratio is None (and the"
+                    " start of its search)",
                 ),
             },
         ),

@@ -112,7 +112,7 @@ GROUPS = {
         [PASSIVE, Variant("SH", "sh"), Variant("UNS", "uns"), Variant("STFT", "stft")],
     ),
     "fig_beyond_the_thesis": (
-        "Beyond the thesis: SH/UNS/GH switching, the SH/UNS blend, a windowless estimator, H2",
+        "Beyond the thesis: SH/UNS/GH, blend, windowless estimator, H2",
         [
             PASSIVE,
             Variant("SH", "sh"),
