@@ -5,6 +5,7 @@ import pytest
 
 from unsprung.control.h2 import (
     _output_powers,
+    design_for_constraints,
     design_for_holding,
     design_h2,
     discrete_filters,
@@ -85,6 +86,18 @@ def test_the_road_holding_constraint_is_met_per_corner():
         for r in (0.8, 1.0, 1.5)
     ]
     assert comforts[0] > comforts[1] > comforts[2]
+
+
+def test_both_constraints_are_met_on_the_full_cars_corners():
+    # the alternating solve converges on corners unlike the Table 3.2 car (lighter bodies
+    # and hubs, stiffer dampers): road holding at passive's, RMS force at UNS's
+    from unsprung.car.vehicle import build_car
+
+    _, info = build_car(None)
+    for qc in info.quarter_cars()[::2]:  # a front and a rear corner
+        got = h2_indices(qc, design_for_constraints(qc, "wv", 1.0, 1.0, 1.0, 1e-7))
+        assert got["holding"] == pytest.approx(1.0, rel=1e-4)
+        assert got["force_rms"] == pytest.approx(1.0, rel=1e-3)
 
 
 @pytest.mark.parametrize("weighting", ["wv", "j-bands"])

@@ -32,6 +32,17 @@ from unsprung.study.thesis import COLUMNS, CONTROLLER_ROW, full_car_table
 DPI = 150
 
 
+#: Colours of the laws other than passive (grey): matplotlib's cycle without its grey C7,
+#: so a ninth law is not drawn in passive's colour.
+LAW_COLOURS = tuple(f"C{i}" for i in range(10) if i != 7)
+PASSIVE_COLOUR = "0.4"
+
+
+def law_colour(index: int) -> str:
+    """The colour of the ``index``-th law after passive (repeats after nine)."""
+    return LAW_COLOURS[index % len(LAW_COLOURS)]
+
+
 def _plt():
     import matplotlib
 
@@ -69,7 +80,7 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
         pos = x - 0.4 + width * (i + 0.5)
         mark = " ⚠" if doubts(group[c]) else ""
         ax.bar(pos, [group[c][k] / passive[k] for k in FINDING_KEYS], width,
-               label=display_name(c) + mark, color=f"C{i}")  # fmt: skip
+               label=display_name(c) + mark, color=law_colour(i))  # fmt: skip
         label = CONTROLLER_ROW.get(c)
         if thesis and label:
             t = thesis[1]
@@ -93,7 +104,9 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
         sub = fig.add_subplot(grid[1, j])
         values = [group[c][k] for c in names]
         sub.bar(
-            range(len(names)), values, color=["0.6"] + [f"C{i}" for i in range(len(controllers))]
+            range(len(names)),
+            values,
+            color=["0.6"] + [law_colour(i) for i in range(len(controllers))],
         )
         if thesis:
             ref = [
@@ -174,7 +187,9 @@ def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(12, 7.5), layout="constrained")
     for i, (c, s) in enumerate(shown.items()):
-        colour = "0.4" if c == "passive" else f"C{i - 1 if 'passive' in shown else i}"
+        colour = (
+            PASSIVE_COLOUR if c == "passive" else law_colour(i - 1 if "passive" in shown else i)
+        )
         name = display_name(c)
         axes[0, 0].plot(s["t"], s["a_wv"], color=colour, lw=0.7, label=name)
         axes[0, 1].plot(s["t"], s["pitch_rate"], color=colour, lw=0.7, label=f"{name} pitch")
@@ -198,7 +213,9 @@ def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=7, ncol=len(shown), loc="upper right")
+    # one legend for the four panels, outside them: nine laws do not fit inside one
+    handles, labels = axes[1, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(shown), 9), fontsize=8)
     fig.suptitle(f"{road}, {speed:g} km/h: time histories and spectra (first road seed)")
     return _png(fig)
 

@@ -38,6 +38,7 @@ from unsprung.metrics.kpi import BAND_COMFORT, BAND_ROAD_HOLDING, performance_in
 from unsprung.quarter import inputs as qc_inputs
 from unsprung.quarter.responses import RESPONSES, analytic_response, default_grid, rig_responses
 from unsprung.quarter.rig import qc_kpis, simulate_quarter_car
+from unsprung.study.figures import law_colour
 from unsprung.study.progress import Progress
 from unsprung.study.thesis import QUARTER_CAR, ROW_CONTROLLER, ROWS
 from unsprung.tables import markdown_table
@@ -198,10 +199,10 @@ def plot_four_panel(title, f_hz, curves, analytic=None, crossovers=None) -> byte
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
     for ax, key in zip(axes.ravel(), RESPONSES, strict=True):
         for i, (label, resp) in enumerate(curves):
-            ax.plot(f_hz, resp[key], lw=1.6, color=f"C{i}", label=label)
+            ax.plot(f_hz, resp[key], lw=1.6, color=law_colour(i), label=label)
         for i, (_, resp) in enumerate(analytic or []):
             if resp is not None:
-                ax.plot(f_hz, resp[key], lw=0.8, ls="--", color=f"C{i}")
+                ax.plot(f_hz, resp[key], lw=0.8, ls="--", color=law_colour(i))
         for fc in crossovers or ():
             ax.axvline(fc, color="0.6", lw=0.6, ls=":")
         ax.set_xscale("log")
@@ -220,7 +221,8 @@ def plot_plane(title, sweep, points) -> bytes:
     fig, ax = plt.subplots(figsize=(6.5, 5.5))
     ax.plot(sweep[:, 1], sweep[:, 2], color="0.5", lw=1, label="passive c_s 100–10 000 N·s/m")
     for i, (label, j_c, j_rh) in enumerate(points):
-        ax.plot(j_c, j_rh, "o", color=f"C{i}", label=f"{label} ({j_c:.2f}, {j_rh:.2f})")
+        marker = "osD^v"[(i // 9) % 5]  # nine colours, then the next marker
+        ax.plot(j_c, j_rh, marker, color=law_colour(i), label=f"{label} ({j_c:.2f}, {j_rh:.2f})")
     ax.axhline(1, color="0.8", lw=0.6)
     ax.axvline(1, color="0.8", lw=0.6)
     ax.set_xlabel("J_c (sprung acceleration, 1–20 Hz)")
