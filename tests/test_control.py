@@ -36,7 +36,7 @@ ALL_NAMES = [
 def test_registry_has_every_cli_name():
     # the issue's sixteen names, the thesis-crossover variants, the eq. 4.16 diagnostic and
     # the laws beyond the thesis (issue 17)
-    beyond = ["sh-uns-gh", "blend", "mixed-lp"]
+    beyond = ["sh-uns-gh", "blend", "mixed-lp", "h2"]
     assert sorted(law_names()) == sorted([*ALL_NAMES, "frs-qc", "stft-qc", "frs-printed", *beyond])
     for name in [*ALL_NAMES, *beyond]:
         spec = get_law(name)

@@ -123,32 +123,32 @@ def test_unknown_weighting_is_refused():
         build_controller("h2", [IWM], weighting="iso")
 
 
-@pytest.mark.parametrize("weighting", ["wv", "j-bands"])
-def test_h2_on_the_rig_matches_its_closed_loop(weighting):
+def test_h2_on_the_rig_matches_its_closed_loop():
     # The law's discrete weighting filters, its gains' signs and its reading of the sensed
     # acceleration (one 0.25 ms step old) against the continuous closed loop: 3 % as for the
     # linear laws (the half-step delay of sampled control moves the responses by < 1.5 %).
+    # Both weightings in one batch. The J-band weights rise as s³ to 20 Hz: at the default
+    # r_F their gains are large enough for the one-step-old acceleration to destabilise the
+    # loop; r_F = 1e-4 (RMS force 0.6 × UNS's) with the force constraint off.
     road = chirp(dt=2.5e-4, f0_hz=0.3, f1_hz=30.0, sweep_s=20.0, tail_s=10.0)
-    # the J-band weights rise as s³ to 20 Hz: at the default r_F their gains are large
-    # enough for the one-step-old acceleration to destabilise the loop; r_F = 1e-4 is the
-    # qc study's variant (RMS force 0.6 × UNS's)
-    params = {"weighting": weighting, **({"r_F": 1e-4} if weighting == "j-bands" else {})}
-    trace, controllers = simulate_quarter_car([("h2", params)], road)
+    variants = [("h2", {}), ("h2", {"weighting": "j-bands", "r_F": 1e-4, "force_ratio": None})]
+    trace, controllers = simulate_quarter_car(variants, road)
     f, x_spec, _ = fft_ratio(road.z_r, road.z_r, road.dt)
     sel = (f >= 0.5) & (f <= 25.0)
-    exact = controllers[0].designs[0].frequency_response(f[sel])
-    for key, y in (("sprung_acc", trace.zs_ddot[:, 0]), ("force", trace.f_c[:, 0])):
-        _, _, y_spec = fft_ratio(road.z_r, y, road.dt)
-        ratio = np.abs(y_spec[sel] / x_spec[sel]) / np.abs(exact[key])
-        worst = np.argmax(np.abs(ratio - 1))
-        assert abs(ratio[worst] - 1) < 0.03, (weighting, key, f[sel][worst], ratio[worst])
+    for i, controller in enumerate(controllers):
+        exact = controller.designs[0].frequency_response(f[sel])
+        for key, y in (("sprung_acc", trace.zs_ddot[:, i]), ("force", trace.f_c[:, i])):
+            _, _, y_spec = fft_ratio(road.z_r, y, road.dt)
+            ratio = np.abs(y_spec[sel] / x_spec[sel]) / np.abs(exact[key])
+            worst = np.argmax(np.abs(ratio - 1))
+            assert abs(ratio[worst] - 1) < 0.03, (variants[i], key, f[sel][worst], ratio[worst])
 
 
 def test_a_design_unstable_at_its_control_period_is_refused():
     # the J-band design at r_F = 1e-4 has a 3300 rad/s closed-loop pole: fine at 0.25 ms
     # (the rig test above), unstable when held over 1 ms (the rig diverges in 34 ms); the
     # default design's 580 rad/s pole is stable at 1 ms (the qc study's rig row)
-    controller = build_controller("h2", [IWM], weighting="j-bands", r_F=1e-4)
+    controller = build_controller("h2", [IWM], weighting="j-bands", r_F=1e-4, force_ratio=None)
     state = CornerState.zeros(1, 1)
     controller.reset(1, 2.5e-4)
     assert controller(state).shape == (1, 1)
