@@ -800,6 +800,14 @@ MUTANTS: list[Mutant] = [
         ("tests/test_three_mode.py",),
     ),
     Mutant(
+        "control-rate-ignored",
+        "the loop calls the laws every step whatever their control rate",
+        "src/unsprung/control/loop.py",
+        "for block in blocks if k % hold == 0 else ():",
+        "for block in blocks:",
+        ("tests/test_sensing.py",),
+    ),
+    Mutant(
         "h2-filter-reads-the-tyre",
         "the H2 law feeds its comfort filter the tyre deflection and its road-holding filter"
         " the acceleration",

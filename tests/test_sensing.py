@@ -108,3 +108,36 @@ def test_bad_sensing_settings_are_one_line_errors(capsys):
     err = capsys.readouterr().err
     assert "--actuator-lag must be in [0, 0.5] s, got 2" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_the_law_holds_its_force_between_updates_at_its_control_rate():
+    # at 100 Hz a law computes its force every tenth 1 ms step and the actuator holds it:
+    # the recorded force is constant over each block of ten steps and moves between blocks;
+    # passive, which commands nothing, runs bit for bit as at 1 kHz
+    road = load_road("gerotek_potholes").window(36.0, 6.0)
+    laws = ["passive", "sh"]
+    fast = simulate_batch(road, 60.0, laws)
+    slow = simulate_batch(road, 60.0, laws, config=SimConfig(control_rate_hz=100.0))
+    assert all(r.ok for r in fast + slow)
+    skip = {"wall_time_s"}
+    assert {k: v for k, v in fast[0].kpis.items() if k not in skip} == {
+        k: v for k, v in slow[0].kpis.items() if k not in skip
+    }
+    f_c = slow[1].trace.f_c
+    blocks = f_c[: f_c.shape[0] // 10 * 10].reshape(-1, 10, 4)
+    assert np.all(blocks == blocks[:, :1])  # held within each 10 ms
+    assert np.mean(np.any(blocks[1:, 0] != blocks[:-1, 0], axis=-1)) > 0.9  # updated each
+    at_1khz = fast[1].trace.f_c
+    assert np.mean(np.any(at_1khz[1:] != at_1khz[:-1], axis=-1)) > 0.9  # every step there
+
+
+def test_a_control_rate_off_the_physics_rate_is_a_one_line_error(capsys):
+    with pytest.raises(InputError, match="control_rate_hz 300 Hz is not a whole fraction"):
+        SimConfig(control_rate_hz=300.0)
+    assert SimConfig(control_rate_hz=250.0).control_hold == 4
+    # the STFT samples at 100 Hz: a 250 Hz law period is not a whole fraction of it
+    args = ["run", "--road", "flat", "--speed", "30", "--controller", "stft"]
+    assert main([*args, "--control-rate", "250"]) == 2
+    err = capsys.readouterr().err
+    assert "controller 'stft'" in err and "sensor period" in err
+    assert len(err.strip().splitlines()) == 1

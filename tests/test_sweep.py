@@ -153,6 +153,10 @@ FATIGUE = "[base]\nroad = 'gerotek_fatigue'\nspeed_kmh = 60\n"
             "actuator_lag_s = 1.5",
         ),
         (
+            FATIGUE + "control_rate_hz = 300\n",
+            "control_rate_hz = 300: SimConfig: control_rate_hz 300 Hz is not a whole fraction",
+        ),
+        (
             FATIGUE + "[axes]\ncontroller = ['sh', 'uns']\n'param.alfa' = [0.3]\n",
             "param.alfa: no controller of the sweep (sh, uns) has a parameter 'alfa'",
         ),

@@ -51,6 +51,9 @@ class SimConfig:
     sensing: str = "ideal"
     actuator_lag_s: float = 0.0  # first-order lag of the suspension actuator, s (0: none)
     sensor_seed: int = 0  # seed of the realistic sensors' bias and noise
+    # the rate the laws update their force at, Hz (zero-order hold between); None: every
+    # control step. Sensors, actuator and recording stay at the physics rate.
+    control_rate_hz: float | None = None
 
     def __post_init__(self):
         for name, low, high in _CONFIG_BOUNDS:
@@ -74,6 +77,8 @@ class SimConfig:
             raise InputError(
                 f"SimConfig: solver must be one of {', '.join(SOLVERS)}, got {self.solver!r}"
             )
+        if self.control_rate_hz is not None:
+            self._check_control_rate()
         if self.nthread is not None and (not isinstance(self.nthread, int) or self.nthread < 1):
             raise InputError(
                 f"SimConfig: nthread must be None or a positive integer, got {self.nthread!r}"
@@ -93,6 +98,26 @@ class SimConfig:
     @property
     def control_dt(self) -> float:
         return self.timestep * self.control_every
+
+    @property
+    def control_hold(self) -> int:
+        """Control steps a law's force is held for (1 unless ``control_rate_hz`` is set)."""
+        if self.control_rate_hz is None:
+            return 1
+        return round(1.0 / (self.control_rate_hz * self.control_dt))
+
+    def _check_control_rate(self) -> None:
+        rate, top = self.control_rate_hz, 1.0 / self.control_dt
+        if isinstance(rate, bool) or not isinstance(rate, int | float) or not 1.0 <= rate <= top:
+            raise InputError(
+                f"SimConfig: control_rate_hz must be a number in [1, {top:g}] Hz, got {rate!r}"
+            )
+        hold = top / rate
+        if abs(hold - round(hold)) > 1e-9 * hold:
+            raise InputError(
+                f"SimConfig: control_rate_hz {rate:g} Hz is not a whole fraction of the"
+                f" {top:g} Hz control step"
+            )
 
 
 #: Constraint-solver settings by name (fields of MjOption; ``warmstart`` the flag): "model"

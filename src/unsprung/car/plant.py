@@ -155,6 +155,7 @@ class FullCarPlant:
         self.n_sim = n_sim
         self.speed = np.broadcast_to(np.asarray(speeds, dtype=float), (n_sim,)).copy()
         self.dt_control = cfg.control_dt
+        self.control_hold = cfg.control_hold  # the laws update every this many control steps
         threads = cfg.nthread or min(n_sim, os.cpu_count() or 1)
         self.batch = mujoco.batch.Batch(model, n_sim, nthread=threads, persistent=True)
         self.qpos = self.batch.bind("qpos")

@@ -133,6 +133,10 @@ def simulate_cases(
         members = [i for i in order if keys[i] == kind]
         spec = cases[members[0]].controller
         (ctrl,) = build_controllers([spec], info)
+        try:  # a law that cannot run at the control rate (STFT off its sensor's) says so now
+            ctrl.reset(1, cfg.control_dt * cfg.control_hold)
+        except ValueError as exc:
+            raise InputError(f"controller {ctrl.name!r}: {exc}") from None
         groups.append(ControllerGroup(ctrl, slice(start, start + len(members))))
         start += len(members)
     n_control = int(plant.n_control.max())

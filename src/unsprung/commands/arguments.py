@@ -93,8 +93,20 @@ def lag_s(text: str) -> float:
     return value
 
 
+def rate_hz(text: str) -> float:
+    """A control rate, Hz, in [1, 1000] (checked against the physics step by SimConfig)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 1.0 <= value <= 1000.0:
+        raise argparse.ArgumentTypeError(f"--control-rate must be in [1, 1000] Hz, got {value:g}")
+    return value
+
+
 def add_sensing_options(p: argparse.ArgumentParser) -> None:
-    """``--sensing ideal|realistic`` and ``--actuator-lag S`` (unsprung.car.sensing)."""
+    """``--sensing ideal|realistic``, ``--actuator-lag S`` (unsprung.car.sensing) and
+    ``--control-rate HZ``."""
     from unsprung.car.sensing import SENSING  # numpy only: the parser stays light
 
     p.add_argument(
@@ -111,4 +123,12 @@ def add_sensing_options(p: argparse.ArgumentParser) -> None:
         default=0.0,
         metavar="S",
         help="first-order lag of the suspension actuator, s (default 0: none)",
+    )
+    p.add_argument(
+        "--control-rate",
+        type=rate_hz,
+        default=None,
+        metavar="HZ",
+        help="rate the law updates its force at, held between updates (default: every"
+        " physics step, 1 kHz); sensors, actuator and recording stay at the physics rate",
     )

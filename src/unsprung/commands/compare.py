@@ -62,7 +62,12 @@ def run(args: argparse.Namespace) -> int:
     from unsprung.study.compare import CompareSettings, run_compare, terminal_progress
 
     settings = CompareSettings(
-        config=SimConfig(tyre=args.tyre, sensing=args.sensing, actuator_lag_s=args.actuator_lag),
+        config=SimConfig(
+            tyre=args.tyre,
+            sensing=args.sensing,
+            actuator_lag_s=args.actuator_lag,
+            control_rate_hz=args.control_rate,
+        ),
         roads=args.roads,
         speeds=args.speeds,
         controllers=args.controllers,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import replace
 
 from unsprung.commands.arguments import (
     add_sensing_options,
@@ -68,6 +69,8 @@ def run(args: argparse.Namespace) -> int:
     config = SimConfig(
         tyre=args.tyre, sensing=args.sensing, actuator_lag_s=args.actuator_lag
     ).at_timestep(args.timestep)
+    # checked against the run's own step: a rate must divide its physics rate
+    config = replace(config, control_rate_hz=args.control_rate)
     road = load_road(args.road)
     progress = None
     if sys.stderr.isatty() and not args.json:

@@ -75,14 +75,17 @@ def run_closed_loop(
 ) -> None:
     """Run ``n_control`` control steps of ``plant`` under ``groups``.
 
-    Each controller is reset for its block size and the plant's control period first.
+    Each controller is reset for its block size and its period first: the plant's control
+    period times ``plant.control_hold`` (1 if the plant has none), the control steps a law's
+    force is held for; the plant is sensed, actuated and advanced every control step.
     ``progress`` is called with the fraction done about ``n_reports`` times.
     """
+    hold = getattr(plant, "control_hold", 1)
     covered = np.zeros(plant.n_sim, dtype=int)
     for g in groups:
         covered[g.rows] += 1
         n = len(range(*g.rows.indices(plant.n_sim)))
-        g.controller.reset(n, plant.dt_control, plant.mode[g.rows], plant.f_est[g.rows])
+        g.controller.reset(n, plant.dt_control * hold, plant.mode[g.rows], plant.f_est[g.rows])
         g.state = plant.state.rows(g.rows)
     if np.any(covered != 1):
         raise ValueError("every simulation must be driven by exactly one controller")
@@ -91,7 +94,7 @@ def run_closed_loop(
     report = max(1, n_control // n_reports) if progress else n_control + 1
     for k in range(n_control):
         plant.sense()
-        for block in blocks:
+        for block in blocks if k % hold == 0 else ():  # between updates the force is held
             controller, rows, state = block
             try:
                 f_c[rows] = controller(state)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from unsprung.errors import InputError, SimulationError
@@ -50,6 +51,7 @@ def run_batch(
             tyre=first["tyre"], nthread=nthread, sensing=first.get("sensing", "ideal"),
             actuator_lag_s=first.get("actuator_lag_s", 0.0),
         ).at_timestep(first["timestep"])  # fmt: skip
+        cfg = replace(cfg, control_rate_hz=first.get("control_rate_hz"))
         roads = _roads(runs, spec_path, errors)
         _check_laws(runs, first, errors)
         live = [i for i in range(len(runs)) if i not in errors]

@@ -59,6 +59,7 @@ FIELDS = {
     "timestep": 1e-3,
     "sensing": "ideal",  # unsprung.car.sensing: what the laws read
     "actuator_lag_s": 0.0,  # the suspension actuator's first-order lag, s
+    "control_rate_hz": None,  # the laws' update rate, Hz; None: every physics step
     "seed": None,  # the road file's seed
     "road_scale": 1.0,
     "psd_convention": "one-sided-cpm",
@@ -67,7 +68,7 @@ FIELDS = {
 #: Laws without an active gain c_a.
 NO_C_A = frozenset({"passive", "lqr", "h2"})
 #: Fields that set the model and the SimConfig: every car of a task shares them.
-MODEL_FIELDS = ("vehicle", "tyre", "timestep", "sensing", "actuator_lag_s")
+MODEL_FIELDS = ("vehicle", "tyre", "timestep", "sensing", "actuator_lag_s", "control_rate_hz")
 DEFAULT_BATCH_SIZE = 20
 MAX_RUNS = 100_000
 
@@ -306,7 +307,7 @@ def _check_runs(runs: list[dict], path: Path) -> None:
 
     for run in runs:
         for field in ("controller", "speed_kmh", "tyre", "timestep", "sensing",
-                      "actuator_lag_s", "c_a"):  # fmt: skip
+                      "actuator_lag_s", "control_rate_hz", "c_a"):  # fmt: skip
             value = run[field]
             if not first(field, value):
                 continue
@@ -325,6 +326,8 @@ def _check_runs(runs: list[dict], path: Path) -> None:
                     SimConfig(sensing=value)
                 elif field == "actuator_lag_s":
                     SimConfig(actuator_lag_s=value)
+                elif field == "control_rate_hz" and value is not None:
+                    SimConfig(timestep=run["timestep"], control_rate_hz=value)
                 elif field == "c_a" and value is not None:
                     if (
                         isinstance(value, bool)
