@@ -82,26 +82,26 @@ def add_tyre_option(p: argparse.ArgumentParser) -> None:
     )
 
 
-def lag_s(text: str) -> float:
-    """An actuator time constant, s, in [0, 0.5]."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not 0.0 <= value <= 0.5:
-        raise argparse.ArgumentTypeError(f"--actuator-lag must be in [0, 0.5] s, got {value:g}")
-    return value
+def bounded_number(option: str, low: float, high: float, unit: str):
+    """An argparse type: a number in [low, high] ``unit``, with the option named in its error."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(
+                f"{option} must be in [{low:g}, {high:g}] {unit}, got {value:g}"
+            )
+        return value
+
+    return parse
 
 
-def rate_hz(text: str) -> float:
-    """A control rate, Hz, in [1, 1000] (checked against the physics step by SimConfig)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not 1.0 <= value <= 1000.0:
-        raise argparse.ArgumentTypeError(f"--control-rate must be in [1, 1000] Hz, got {value:g}")
-    return value
+#: An actuator time constant, s; a control rate, Hz (SimConfig checks it against the step).
+lag_s = bounded_number("--actuator-lag", 0.0, 0.5, "s")
+rate_hz = bounded_number("--control-rate", 1.0, 1000.0, "Hz")
 
 
 def add_sensing_options(p: argparse.ArgumentParser) -> None:
