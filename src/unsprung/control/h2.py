@@ -280,6 +280,8 @@ def design_for_constraints(
         # r_F from 1e-12 (the Riccati solution is still well conditioned) to 10 (no force)
         if excess(-12.0) <= 0:
             new = -12.0  # the force stays below the limit however cheap it is
+        elif excess(1.0) > 0:
+            raise ValueError(f"h2: no r_F up to 10 brings the RMS force to {force_ratio} × UNS's")
         else:
             new = scipy.optimize.brentq(excess, -12.0, 1.0, xtol=1e-6)
         if abs(new - log_r_f) < math.log10(1.0001):
