@@ -828,8 +828,8 @@ MUTANTS: list[Mutant] = [
         "h2-filter-hold-without-dt",
         "the weighting filters' hold forgets the period on the input matrix",
         "src/unsprung/control/h2.py",
-        "block[:n_w, n_w:] = b * dt",
-        "block[:n_w, n_w:] = b",
+        "block[:n, n:] = b * dt",
+        "block[:n, n:] = b",
         ("tests/test_h2.py",),
     ),
     Mutant(

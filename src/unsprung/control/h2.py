@@ -47,7 +47,7 @@ import scipy.optimize
 import scipy.signal
 
 from unsprung.control.lqr import lqr_matrices
-from unsprung.linear.quarter_car import QuarterCar, check_stable
+from unsprung.linear.quarter_car import QuarterCar, check_stable, state_response
 from unsprung.metrics.kpi import BAND_COMFORT, BAND_ROAD_HOLDING
 from unsprung.metrics.weighting import WK, WV
 
@@ -109,10 +109,13 @@ class Augmented:
     d_acc: float
     w_c: Filter
     w_rh: Filter | None
+    weighting: str
 
 
+@functools.lru_cache(maxsize=64)
 def augment(qc: QuarterCar, weighting: str) -> Augmented:
-    """Append the weighting filters' states to the quarter car's (order of the docstring)."""
+    """Append the weighting filters' states to the quarter car's (order of the docstring).
+    Cached: a constraint search designs on the same plant tens of times."""
     a, b, e, c_acc, d_acc = lqr_matrices(qc)
     w_c, w_rh = weighting_filters(weighting)
     n_c = w_c.order
@@ -135,7 +138,7 @@ def augment(qc: QuarterCar, weighting: str) -> Augmented:
         c_rh[2] = w_rh.d
     c_full = np.concatenate([c_acc, np.zeros(n_c + n_rh)])
     return Augmented(
-        big_a, big_b, big_e, c_c, w_c.d * d_acc, c_rh, c_full, d_acc, w_c, w_rh
+        big_a, big_b, big_e, c_c, w_c.d * d_acc, c_rh, c_full, d_acc, w_c, w_rh, weighting
     )  # fmt: skip
 
 
@@ -155,10 +158,8 @@ class H2Design:
         """Complex responses to road displacement (``ż_r = s z_r``) at ``f_hz``:
         ``sprung_acc``, ``unsprung_acc`` (1/s²), ``sprung_disp``, ``tyre_defl``, ``stroke``
         (-) and ``force`` (N/m)."""
-        s = 2j * np.pi * np.asarray(f_hz, dtype=float)
-        n = self.k.size
-        rhs = (self.plant.e * s[:, None])[..., None]
-        x = np.linalg.solve(s[:, None, None] * np.eye(n) - self.closed_loop(), rhs)[..., 0]
+        zero = np.zeros_like(self.plant.e)  # the road enters through its velocity alone
+        _, s, x = state_response(self.closed_loop(), zero, self.plant.e, f_hz)
         force = -x @ self.k
         return {
             "sprung_acc": x @ self.plant.c_acc + self.plant.d_acc * force,
@@ -212,15 +213,22 @@ def _output_powers(plant: Augmented, k: np.ndarray) -> dict[str, float]:
     return {name: float(row @ sigma @ row) for name, row in rows.items()}
 
 
+@functools.lru_cache(maxsize=64)
+def _references(qc: QuarterCar, weighting: str) -> tuple[dict, dict]:
+    """The output powers of the passive car and of UNS (gain ``qc.c_a``) on ``qc``'s plant:
+    the same for every design on it, so computed once."""
+    plant = augment(qc, weighting)
+    zero = np.zeros(plant.a.shape[0])
+    uns_gain = zero.copy()
+    uns_gain[3] = qc.c_a  # F = −c_a ż_u
+    return _output_powers(plant, zero), _output_powers(plant, uns_gain)
+
+
 def h2_indices(qc: QuarterCar, design: H2Design) -> dict[str, float]:
     """The design's comfort and road-holding powers relative to passive's and its RMS force
     relative to UNS's (gain ``qc.c_a``), all under the same white road velocity."""
-    plant = design.plant
-    passive = _output_powers(plant, np.zeros_like(design.k))
-    uns_gain = np.zeros_like(design.k)
-    uns_gain[3] = qc.c_a  # F = −c_a ż_u
-    uns = _output_powers(plant, uns_gain)
-    own = _output_powers(plant, design.k)
+    passive, uns = _references(qc, design.plant.weighting)
+    own = _output_powers(design.plant, design.k)
     return {
         "comfort": own["comfort"] / passive["comfort"],
         "holding": own["holding"] / passive["holding"],
@@ -290,6 +298,17 @@ def design_for_constraints(
     return design_for_holding(qc, weighting, q_c, 10.0**new, holding_ratio)
 
 
+def _hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact zero-order hold of ``ẋ = A x + B u`` over ``dt``: ``(A_d, B_d)`` from the
+    exponential of the block matrix ``[[A, B], [0, 0]]·dt``."""
+    n, m = b.shape
+    block = np.zeros((n + m, n + m))
+    block[:n, :n] = a * dt
+    block[:n, n:] = b * dt
+    e = scipy.linalg.expm(block)
+    return e[:n, :n], e[:n, n:]
+
+
 def discrete_filters(design: H2Design, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact zero-order-hold discretisation of the design's weighting filters, read by the
     law from measured ``(z̈_s, z_u − z_r)`` held over a control period ``dt``:
@@ -302,21 +321,12 @@ def discrete_filters(design: H2Design, dt: float) -> tuple[np.ndarray, np.ndarra
     b[:n_c, 0] = p.w_c.b
     if p.w_rh is not None:
         b[n_c:, 1] = p.w_rh.b
-    block = np.zeros((n_w + 2, n_w + 2))
-    block[:n_w, :n_w] = a * dt
-    block[:n_w, n_w:] = b * dt
-    e = scipy.linalg.expm(block)
-    return e[:n_w, :n_w], e[:n_w, n_w:]
+    return _hold(a, b, dt)
 
 
 def sampled_radius(design: H2Design, dt: float) -> float:
     """Spectral radius of the design's loop with its force held over periods ``dt``: the
     augmented plant's zero-order hold ``(A_d, B_d)`` and ``A_d − B_d K``; below 1 the
     sampled loop is stable (the continuous design's own check does not see the hold)."""
-    p = design.plant
-    n = design.k.size
-    block = np.zeros((n + 1, n + 1))
-    block[:n, :n] = p.a * dt
-    block[:n, n] = p.b * dt
-    e = scipy.linalg.expm(block)
-    return float(np.abs(np.linalg.eigvals(e[:n, :n] - np.outer(e[:n, n], design.k))).max())
+    a_d, b_d = _hold(design.plant.a, design.plant.b[:, None], dt)
+    return float(np.abs(np.linalg.eigvals(a_d - b_d @ design.k[None, :])).max())

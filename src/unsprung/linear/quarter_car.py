@@ -171,14 +171,15 @@ def closed_loop(qc: QuarterCar, law: str, alpha: float = 0.5):
     return a, b, e
 
 
-def _states(a, b, e, f_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(f, s, x)``: the state response x(s) = (sI − A)⁻¹ (B + E s) per unit z_r(s).
+def state_response(a, b, e, f_hz) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(f, s, x)``: the state response x(s) = (sI − A)⁻¹ (B + E s) per unit z_r(s) of any
+    linear system driven by the road displacement (B) and velocity (E).
 
     ``f_hz`` may have any shape (a 0-d array for a root finder); ``x`` has one more axis.
     """
     f = np.asarray(f_hz, dtype=float)
     s = 2j * np.pi * f
-    lhs = s[..., None, None] * np.eye(4) - a
+    lhs = s[..., None, None] * np.eye(a.shape[0]) - a
     rhs = (b + e * s[..., None])[..., None]
     return f, s, np.linalg.solve(lhs, rhs)[..., 0]
 
@@ -197,7 +198,7 @@ def frequency_response(
     alpha : float
         Hybrid weighting α_hyb (only for ``law="hybrid"``).
     """
-    f, s, x = _states(*closed_loop(qc, law, alpha), f_hz)
+    f, s, x = state_response(*closed_loop(qc, law, alpha), f_hz)
     z_s, z_u = x[..., 0], x[..., 1]
     return FrequencyResponse(f, s**2 * z_s, z_s, s**2 * z_u, z_u - 1.0)
 
@@ -223,8 +224,8 @@ def crossovers_hz(
     sh, uns = closed_loop(qc, "sh"), closed_loop(qc, "uns")
 
     def gap(f):
-        f, s, x_sh = _states(*sh, f)
-        x_uns = _states(*uns, f)[2]
+        f, s, x_sh = state_response(*sh, f)
+        x_uns = state_response(*uns, f)[2]
         return np.abs(s**2 * x_sh[..., 0]) - np.abs(s**2 * x_uns[..., 0])
 
     grid = np.geomspace(*f_range_hz, n_grid)

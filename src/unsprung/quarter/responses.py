@@ -16,7 +16,7 @@ import numpy as np
 from unsprung.control.registry import build_controller, get_law
 from unsprung.errors import InputError
 from unsprung.linear.frf import band_average, fft_ratio, log_grid
-from unsprung.linear.quarter_car import IWM, QuarterCar, frequency_response
+from unsprung.linear.quarter_car import IWM, QuarterCar, frequency_response, state_response
 from unsprung.quarter.inputs import RoadInput, chirp
 from unsprung.quarter.rig import Variant, simulate_quarter_car
 
@@ -33,9 +33,8 @@ def lqr_response(qc: QuarterCar, f_hz: np.ndarray, **params) -> dict[str, np.nda
     """Exact responses of the LQR closed loop to road displacement (``ż_r = s z_r``)."""
     design = build_controller("lqr", [qc], **params).designs[0]
     a_cl = design.closed_loop()  # design_lqr has checked it is stable
-    s = 2j * np.pi * np.asarray(f_hz, dtype=float)
-    x = np.linalg.solve(s[:, None, None] * np.eye(4) - a_cl, (design.e * s[:, None])[..., None])
-    x = x[..., 0]  # (n_f, 4) per unit road displacement
+    # per unit road displacement, entering through its velocity alone: (n_f, 4)
+    _, s, x = state_response(a_cl, np.zeros(4), design.e, f_hz)
     stroke, _, tyre, _ = x.T
     sprung_acc = x @ a_cl[1]
     unsprung_acc = x @ a_cl[3] + design.e[3] * s
