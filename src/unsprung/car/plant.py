@@ -4,7 +4,8 @@
 its own speed — and gives the loop of :mod:`unsprung.control.loop` what it needs: the corner state
 (:meth:`FullCarPlant.sense`), the suspension forces (:meth:`~FullCarPlant.actuate`) and one
 control period of physics (:meth:`~FullCarPlant.advance`: driver, ground patches, steps,
-recording, health checks). :class:`Recorder` keeps the raw rows the traces are built from.
+recording, health checks); its ``recorder`` (:class:`~unsprung.car.recorder.Recorder`) keeps
+the raw rows the traces are built from.
 See :mod:`unsprung.car.simulate` for the settings and their defaults.
 """
 
@@ -487,39 +488,3 @@ class FullCarPlant:
     def tyre_load(self) -> np.ndarray:
         """Tyre load F_z per corner (N) now."""
         return self.info.tyre_load(self.qpos[:, self._q_tyre], self.qvel[:, self._v_tyre])
-
-
-class Recorder:
-    """Preallocated rows of every recorded step, only the columns the traces use.
-
-    Positions (``qpos``) are kept in double precision; velocities, sensor readings and
-    controls in single precision (7 significant digits, beyond any KPI's 4), which halves a
-    long batch's memory. The named signals are built afterwards (:mod:`unsprung.car.trace`).
-    """
-
-    def __init__(self, plant: FullCarPlant, n_rows: int):
-        n, model = plant.n_sim, plant.model
-        #: qvel columns: forward speed, suspension rates, tyre rates
-        self.vel_index = np.concatenate(([0], plant._v_susp, plant._v_tyre))
-        #: sensordata columns: the 16 corner z signals, CoG acceleration, wheel-centre heights
-        self.sensor_index = np.concatenate(
-            (plant._i_sense[:16], [plant._i_cog_acc], plant._i_wheel_xy[:, 0] + 2)
-        )
-        #: ctrl columns: suspension forces, motor torques
-        self.ctrl_index = np.concatenate((plant._a_damper, plant._a_motor))
-        self.qpos = np.zeros((n_rows, n, model.nq))
-        self.qvel = np.zeros((n_rows, n, self.vel_index.size), dtype=np.float32)
-        self.sensors = np.zeros((n_rows, n, self.sensor_index.size), dtype=np.float32)
-        self.ctrl = np.zeros((n_rows, n, self.ctrl_index.size), dtype=np.float32)
-        self.mode = np.zeros((n_rows, n, 4), dtype=np.int8)
-        self.f_est = np.zeros((n_rows, n, 4), dtype=np.float32)
-        self.rows = 0
-
-    def record(self, row: int, plant: FullCarPlant) -> None:
-        self.qpos[row] = plant.qpos
-        self.qvel[row] = plant.qvel[:, self.vel_index]
-        self.sensors[row] = plant.sensordata[:, self.sensor_index]
-        self.ctrl[row] = plant.ctrl[:, self.ctrl_index]
-        self.mode[row] = plant.mode
-        self.f_est[row] = plant.f_est
-        self.rows = row + 1

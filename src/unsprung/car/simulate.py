@@ -35,7 +35,8 @@ from dataclasses import dataclass
 import mujoco
 
 from unsprung.car.config import SOLVERS, SimConfig, check_speed
-from unsprung.car.plant import FullCarPlant, Recorder, check_road_fits
+from unsprung.car.plant import FullCarPlant, check_road_fits
+from unsprung.car.recorder import Recorder
 from unsprung.car.trace import Run, build_trace, recorded_rows, run_kpis
 from unsprung.car.vehicle import CarInfo, build_car, vehicle_label
 from unsprung.control.controllers import Controller

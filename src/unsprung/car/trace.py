@@ -130,10 +130,13 @@ def build_trace(plant, i: int) -> Trace:
     """The named signals of simulation ``i`` of a finished :class:`FullCarPlant`."""
     rec, info, cfg = plant.recorder, plant.info, plant.cfg
     n = recorded_rows(plant, i)
-    qpos = rec.qpos[:n, i]
-    vel = rec.qvel[:n, i].astype(float)  # columns: vx, suspension rates (4), tyre rates (4)
-    sd = rec.sensors[:n, i].astype(float)  # 16 corner signals, CoG acceleration, wheel z (4)
-    ctrl = rec.ctrl[:n, i].astype(float)  # suspension forces (4), motor torques (4)
+    qpos = rec.qpos[i, :n].astype(float)
+    qpos[:, 0] = rec.x[i, :n]
+    vel = rec.qvel[i, :n].astype(float)  # columns: vx, suspension rates (4), tyre rates (4)
+    sd = rec.sensors[i, :n].astype(float)  # 16 corner signals, CoG acceleration, wheel z (4)
+    ctrl = rec.ctrl[i, :n].astype(float)  # suspension forces (4), motor torques (4)
+    mode, f_est = rec.mode[i, :n].copy(), rec.f_est[i, :n].astype(float)
+    rec.release()  # the pages just read: this car's part of the record, copied above
     g = info.gravity
     sensed = sd[:, :16].reshape(n, 4, 4)
     f_z = info.tyre_load(qpos[:, plant._q_tyre], vel[:, 5:9])
@@ -159,8 +162,8 @@ def build_trace(plant, i: int) -> Trace:
         f_c=ctrl[:, 0:4].copy(),
         f_z=f_z,
         liftoff=f_z < cfg.liftoff_fraction * info.f_z0,
-        mode=rec.mode[:n, i].copy(),
-        f_est=rec.f_est[:n, i].astype(float),
+        mode=mode,
+        f_est=f_est,
         wheel_z=sd[:, 17:21].copy(),
         wheel_angle=qpos[:, spin] * (info.probe_radius / info.wheel_radius),
         speed=vel[:, 0].copy(),

@@ -30,12 +30,20 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import uuid
 from pathlib import Path
 
 import numpy as np
-import rerun as rr
-from rerun.error_utils import catch_and_log_exceptions
+
+# rerun's allocator (mimalloc) keeps freed pages for later by default: a worker that writes
+# ten recordings of 61 s runs grew by 104 MB and kept it. Returned at once, it grows by 36 MB
+# (docs/performance.md). Read when the library loads, so set before rerun is imported; a
+# value the user exported wins.
+os.environ.setdefault("MIMALLOC_PURGE_DELAY", "0")
+
+import rerun as rr  # noqa: E402
+from rerun.error_utils import catch_and_log_exceptions  # noqa: E402
 
 from unsprung.fileio import require_parent_dir, write_bytes
 from unsprung.record import scene, signals

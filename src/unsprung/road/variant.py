@@ -127,9 +127,11 @@ class RoadVariant:
         return self.spec().name
 
 
-#: Roads a process keeps built (about 50 MB each with their tyre surfaces): a batch of the
-#: comparison has at most 4 road realisations.
-BUILT_ROADS = 4
+#: Roads a process keeps built (17 MB of heights each, and 15 MB of viewer mesh once a
+#: recording is written): a batch of the default comparison has 2 road realisations. A
+#: road built again comes from the cache in 0.05 s, its mesh in 0.09 s; keeping 4 held
+#: a worker's next batch on other roads 63 MB above what it needed.
+BUILT_ROADS = 2
 
 
 @functools.lru_cache(maxsize=BUILT_ROADS)
