@@ -119,3 +119,40 @@ def test_report_html_is_one_page_with_every_figure_embedded(tmp_path, road):
     assert all(s.startswith("data:image/png;base64,") for s in parser.src)  # offline
     assert parser.tables >= 3 and "<h1>Full-car comparison</h1>" in page
     assert not math.isnan(len(page))
+
+
+def test_a_drawn_figure_leaves_nothing_behind_for_the_cycle_collector():
+    # a closed matplotlib figure is a web of reference cycles: left to the automatic
+    # collector, a worker drawing its signal figures held 60 MB more at its peak. With
+    # automatic collection off, only the figure code's own collection frees it.
+    import gc
+
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from unsprung.study.figures import signals_png
+
+    rng = np.random.default_rng(0)
+    t = np.arange(600) / 100.0
+    signals = {
+        law: {
+            "t": t,
+            "a_z": rng.normal(size=t.size),
+            "a_wv": rng.normal(size=t.size),
+            "pitch_rate": rng.normal(size=t.size),
+            "roll_rate": rng.normal(size=t.size),
+            "f": np.arange(1, 101) / 2.0,
+            "psd_body": rng.random(100),
+            "psd_hub": rng.random(100),
+        }
+        for law in ("passive", "sh")
+    }
+    gc.collect()
+    gc.disable()
+    try:
+        png = signals_png("a_road", 10.0, signals)
+        alive = [o for o in gc.get_objects() if isinstance(o, Figure)]
+    finally:
+        gc.enable()
+    assert png.startswith(b"\x89PNG")
+    assert alive == []

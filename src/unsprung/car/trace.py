@@ -127,53 +127,58 @@ def recorded_rows(plant, i: int) -> int:
 
 
 def build_trace(plant, i: int) -> Trace:
-    """The named signals of simulation ``i`` of a finished :class:`FullCarPlant`."""
+    """The named signals of simulation ``i`` of a finished :class:`FullCarPlant`.
+
+    Each signal is converted to double precision from its own columns of the record (no
+    double-precision copy of the whole record of the car: 28 MB for a 61 s run).
+    """
     rec, info, cfg = plant.recorder, plant.info, plant.cfg
     n = recorded_rows(plant, i)
-    qpos = rec.qpos[i, :n].astype(float)
-    qpos[:, 0] = rec.x[i, :n]
-    vel = rec.qvel[i, :n].astype(float)  # columns: vx, suspension rates (4), tyre rates (4)
-    sd = rec.sensors[i, :n].astype(float)  # 16 corner signals, CoG acceleration, wheel z (4)
-    ctrl = rec.ctrl[i, :n].astype(float)  # suspension forces (4), motor torques (4)
-    mode, f_est = rec.mode[i, :n].copy(), rec.f_est[i, :n].astype(float)
-    rec.release()  # the pages just read: this car's part of the record, copied above
+    qpos, x = rec.qpos[i, :n], rec.x[i, :n]  # single-precision views, and x in double
+    vel = rec.qvel[i, :n]  # columns: vx, suspension rates (4), tyre rates (4)
+    sd = rec.sensors[i, :n]  # 16 corner signals (4 kinds × 4 corners), CoG acceleration, wheel z
+
+    def double(block, columns):
+        return block[:, columns].astype(float)
+
     g = info.gravity
-    sensed = sd[:, :16].reshape(n, 4, 4)
-    f_z = info.tyre_load(qpos[:, plant._q_tyre], vel[:, 5:9])
+    f_z = info.tyre_load(double(qpos, plant._q_tyre), double(vel, slice(5, 9)))
     spin = corner_joint_index(plant.model, "spin", "qposadr")
     steer = np.array([plant.model.joint(f"{c}_steer").qposadr[0] for c in ("fl", "fr")])
-    quat = qpos[:, 3:7]
+    quat = double(qpos, slice(3, 7))
     roll, pitch, yaw = _euler(quat)
     controller = plant.group_of(i).controller
-    return Trace(
+    trace = Trace(
         t=(np.arange(n) * cfg.record_every + 1) * cfg.control_dt,
-        pos=qpos[:, 0:3].copy(),
-        quat=quat.copy(),
+        pos=np.column_stack((x, double(qpos, slice(1, 3)))),
+        quat=quat,
         roll=roll,
         pitch=pitch,
         yaw=yaw,
-        a_z=sd[:, 16] - g,
-        zs_dot=sensed[:, 0].copy(),
-        zs_ddot=sensed[:, 1] - g,
-        zu_dot=sensed[:, 2].copy(),
-        zu_ddot=sensed[:, 3] - g,
-        stroke=-qpos[:, plant._q_susp],
-        stroke_dot=-vel[:, 1:5],
-        f_c=ctrl[:, 0:4].copy(),
+        a_z=double(sd, 16) - g,
+        zs_dot=double(sd, slice(0, 4)),
+        zs_ddot=double(sd, slice(4, 8)) - g,
+        zu_dot=double(sd, slice(8, 12)),
+        zu_ddot=double(sd, slice(12, 16)) - g,
+        stroke=-double(qpos, plant._q_susp),
+        stroke_dot=-double(vel, slice(1, 5)),
+        f_c=double(rec.ctrl[i, :n], slice(0, 4)),
         f_z=f_z,
         liftoff=f_z < cfg.liftoff_fraction * info.f_z0,
-        mode=mode,
-        f_est=f_est,
-        wheel_z=sd[:, 17:21].copy(),
-        wheel_angle=qpos[:, spin] * (info.probe_radius / info.wheel_radius),
-        speed=vel[:, 0].copy(),
-        lateral=qpos[:, 1].copy(),
-        motor_torque=ctrl[:, 4:8].copy(),
-        steer=qpos[:, steer].copy(),
-        scored=_scored_rows(qpos[:, 0], info, plant.roads[i]),
+        mode=rec.mode[i, :n].copy(),
+        f_est=rec.f_est[i, :n].astype(float),
+        wheel_z=double(sd, slice(17, 21)),
+        wheel_angle=double(qpos, spin) * (info.probe_radius / info.wheel_radius),
+        speed=double(vel, 0),
+        lateral=double(qpos, 1),
+        motor_torque=double(rec.ctrl[i, :n], slice(4, 8)),
+        steer=double(qpos, steer),
+        scored=_scored_rows(x, info, plant.roads[i]),
         dt=cfg.control_dt * cfg.record_every,
         mode_names=controller.mode_names,
     )
+    rec.release()  # the pages just read: this car's part of the record, copied above
+    return trace
 
 
 def write_trace_csv(trace: Trace, path) -> None:

@@ -57,8 +57,8 @@ def log_road(rec: rr.RecordingStream, road, max_faces: int) -> int:
     int
         Number of triangles logged.
     """
-    mesh = road.to_trimesh(max_faces=max_faces)
-    z = mesh.vertices[:, 2]
+    vertices, faces, normals = road.display_mesh(max_faces)
+    z = vertices[:, 2].astype(float)
     span = float(np.ptp(z))
     # colour by height so 25 mm corrugations show on a road 150 m long (shading alone does not)
     u = (z - z.min()) / span if span > 0 else np.zeros_like(z)
@@ -67,14 +67,14 @@ def log_road(rec: rr.RecordingStream, road, max_faces: int) -> int:
     rec.log(
         "world/road",
         rr.Mesh3D(
-            vertex_positions=mesh.vertices.astype(np.float32),
-            triangle_indices=mesh.faces.astype(np.uint32),
-            vertex_normals=mesh.vertex_normals.astype(np.float32),
+            vertex_positions=vertices,
+            triangle_indices=faces,
+            vertex_normals=normals,
             vertex_colors=colors,
         ),
         static=True,
     )
-    return int(len(mesh.faces))
+    return int(len(faces))
 
 
 def _display_geoms() -> tuple[mujoco.MjsGeom, mujoco.MjsGeom]:

@@ -103,6 +103,7 @@ class Road:
         self.from_cache = from_cache
         self._envelopes: dict[tuple, np.ndarray] = {}
         self._meshes: dict[int, object] = {}  # trimesh.Trimesh by max_faces
+        self._display: dict[int, tuple] = {}  # display_mesh arrays by max_faces
 
     def __repr__(self) -> str:
         return (
@@ -360,6 +361,24 @@ class Road:
         if max_faces not in self._meshes:
             self._meshes[max_faces] = road_mesh(self, max_faces)
         return self._meshes[max_faces]
+
+    def display_mesh(self, max_faces: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Vertices (float32, m), faces (uint32) and vertex normals (float32) of the mesh of
+        :meth:`to_trimesh`, for a viewer; built once per ``max_faces`` and shared.
+
+        Kept instead of the mesh: a trimesh object caches the arrays behind its normals
+        (triangles, face normals, angles), 12 MB for 50 000 faces against 1.2 MB here.
+        """
+        from unsprung.road.mesh import road_mesh
+
+        if max_faces not in self._display:
+            mesh = self._meshes.get(max_faces) or road_mesh(self, max_faces)
+            self._display[max_faces] = (
+                mesh.vertices.astype(np.float32),
+                mesh.faces.astype(np.uint32),
+                mesh.vertex_normals.astype(np.float32),
+            )
+        return self._display[max_faces]
 
     def export(self, path, format: str | None = None, max_faces: int = 400_000) -> Path:
         """Write the road to ``path`` atomically; the format defaults to the file suffix.

@@ -11,6 +11,8 @@ All at 150 dpi, written atomically; with seeds, of the means over seeds.
 
 from __future__ import annotations
 
+import functools
+import gc
 import io
 import math
 from pathlib import Path
@@ -52,6 +54,28 @@ def _plt():
     return plt
 
 
+def _collected(draw):
+    """``draw`` (a figure function), then a collection of the figure it drew.
+
+    A closed figure is a web of reference cycles that only the cycle collector frees, and
+    it may not run for a long while: a worker drawing its signal figures held 60 MB more at
+    its peak (measured). Collected once the function has returned: its frame held the
+    figure and its axes until then.
+    """
+
+    @functools.wraps(draw)
+    def drawn(*args, **kwargs):
+        try:
+            return draw(*args, **kwargs)
+        finally:
+            # twice: after one pass the figure is still there, after two it is gone
+            # (measured; tests/test_report.py)
+            gc.collect()
+            gc.collect()
+
+    return drawn
+
+
 def _png(fig) -> bytes:
     buf = io.BytesIO()
     # the figures lay themselves out (constrained layout): bbox_inches="tight" would draw
@@ -61,6 +85,7 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
+@_collected
 def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
     """Ratios to passive and absolute values of one road and speed (None without passive)."""
     passive = group.get("passive")
@@ -120,6 +145,7 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
     return _png(fig)
 
 
+@_collected
 def overview_png(groups: dict) -> bytes | None:
     """Heat map: KPI ratios to passive, scenarios × controllers, ours beside the thesis's."""
     scenarios = [s for s, g in groups.items() if run_ok(g.get("passive"))]
@@ -172,6 +198,7 @@ def _norm():
     return LogNorm(vmin=0.5, vmax=2.0)
 
 
+@_collected
 def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
     """Time histories and spectra of one road and speed, every controller (first seed).
 
