@@ -840,6 +840,47 @@ MUTANTS: list[Mutant] = [
         "uns_gain[3] = -qc.c_a  # F = −c_a ż_u",
         ("tests/test_h2.py",),
     ),
+    # --- the record in temporary files, figures collected (issue 16) -----------------------
+    Mutant(
+        "record-private-map",
+        "the record's files are mapped private: a release of the written pages discards them",
+        "src/unsprung/car/recorder.py",
+        "flags=mmap.MAP_SHARED",
+        "flags=mmap.MAP_PRIVATE",
+        ("tests/test_recorder.py",),
+    ),
+    Mutant(
+        "record-never-released",
+        "the record's written pages are never dropped from the process while it runs",
+        "src/unsprung/car/recorder.py",
+        "if self.rows % RELEASE_ROWS == 0:",
+        "if False:",
+        ("tests/test_recorder.py",),
+    ),
+    Mutant(
+        "record-x-in-single",
+        "the forward position is recorded in single precision like the rest",
+        "src/unsprung/car/recorder.py",
+        "self.x = self._array((n, n_rows), np.float64)",
+        "self.x = self._array((n, n_rows), np.float32)",
+        ("tests/test_recorder.py",),
+    ),
+    Mutant(
+        "trace-reads-another-car",
+        "a car's trace reads the next car's block of the record",
+        "src/unsprung/car/trace.py",
+        "qpos, x = rec.qpos[i, :n], rec.x[i, :n]",
+        "qpos, x = rec.qpos[(i + 1) % rec.qpos.shape[0], :n], rec.x[i, :n]",
+        ("tests/test_determinism.py",),
+    ),
+    Mutant(
+        "figures-not-collected",
+        "drawn figures are left to the automatic cycle collector",
+        "src/unsprung/study/figures.py",
+        "            gc.collect()\n            gc.collect()\n",
+        "            pass\n",
+        ("tests/test_report.py",),
+    ),
 ]
 
 
