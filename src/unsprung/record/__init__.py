@@ -36,10 +36,10 @@ from pathlib import Path
 
 import numpy as np
 
-# rerun's allocator (mimalloc) keeps freed pages for later by default: a worker that writes
-# ten recordings of 61 s runs grew by 104 MB and kept it. Returned at once, it grows by 36 MB
-# (docs/performance.md). Read when the library loads, so set before rerun is imported; a
-# value the user exported wins.
+# rerun's allocator (mimalloc) keeps freed pages for later by default: a process writing
+# eight recordings of a 25 s run grew by 104 MB and kept it; with the pages returned at
+# once, by 36 MB (docs/performance.md). Read when the library loads, so set before rerun
+# is imported; a value the user exported wins.
 os.environ.setdefault("MIMALLOC_PURGE_DELAY", "0")
 
 import rerun as rr  # noqa: E402

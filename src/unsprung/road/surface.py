@@ -372,7 +372,8 @@ class Road:
         from unsprung.road.mesh import road_mesh
 
         if max_faces not in self._display:
-            mesh = self._meshes.get(max_faces) or road_mesh(self, max_faces)
+            mesh = self._meshes.get(max_faces)
+            mesh = road_mesh(self, max_faces) if mesh is None else mesh
             self._display[max_faces] = (
                 mesh.vertices.astype(np.float32),
                 mesh.faces.astype(np.uint32),

@@ -127,10 +127,10 @@ class RoadVariant:
         return self.spec().name
 
 
-#: Roads a process keeps built (17 MB of heights each, and 15 MB of viewer mesh once a
+#: Roads a process keeps built (17 MB of heights each, 1.2 MB of viewer mesh once a
 #: recording is written): a batch of the default comparison has 2 road realisations. A
-#: road built again comes from the cache in 0.05 s, its mesh in 0.09 s; keeping 4 held
-#: a worker's next batch on other roads 63 MB above what it needed.
+#: road built again comes from the cache in 0.05 s, its mesh in 0.09 s; with 4 kept, a
+#: worker's next batch on two other roads ran with the first two still held.
 BUILT_ROADS = 2
 
 
