@@ -5,10 +5,11 @@ cycling through the controllers, each scored and (with ``--rrd``) recorded to a 
 directory — and prints the resident set size after the warm-up and at the end. The
 reliability target is growth under 50 MB over 200 runs.
 
-With ``--rrd`` the process grows by what rerun-sdk 0.41 keeps of every recording stream
-it has written (about 40 % of the logged data, after ``disconnect`` and garbage collection;
-the same with no unsprung code at all — a loop of ``RecordingStream`` + ``send_columns``).
-``unsprung compare`` therefore writes recordings in worker processes it does not reuse.
+With ``--rrd`` the process grows by what rerun keeps of every recording stream it has
+written (the same with no unsprung code at all — a loop of ``RecordingStream`` +
+``send_columns``). With rerun-sdk 0.46 that was +456 MB over 100 runs while rerun's
+allocator kept its freed pages; since ``unsprung.record`` sets ``MIMALLOC_PURGE_DELAY=0``,
++99 MB (about 1 MB a recording; without ``--rrd``, −6 MB).
 
 Usage: ``python scripts/soak.py [--runs 200] [--rrd]``
 """
