@@ -73,21 +73,50 @@ class StateSensors:
             for name, kind in _CORNER_SENSORS
         }
         self.adr = adr
-        # the 12 points' chassis-frame offsets r0 (3, 12), m: body sites, hubs, wheel centres
-        self._r0 = np.concatenate((self.site_r, self.hub_r, self.hub_r)).T.copy()
-        # ω (1, 3) @ _cross_r0 (3, 36) = ω × r0, component-major (3 × 12)
-        self._cross_r0 = np.concatenate(
-            [np.cross(np.eye(3)[k][:, None], self._r0, axis=0) for k in range(3)]
-        ).reshape(3, 36)
         self._slide_q = np.concatenate((self.q_susp, self.q_tyre))
-        self._slide_v = np.concatenate((self.v_susp, self.v_tyre))
+        self._products(model, adr)
+
+    def _products(self, model, adr: dict) -> None:
+        """The constant matrices of :meth:`fill`'s three stacked products.
+
+        Per car, every output point is ``T + [W | R] b``: R the chassis rotation, W = R [ω]×
+        (a body-frame velocity turned into the world), T the chassis position or velocity
+        and ``b`` (6) the point's column of B (6, 12): for the body sites and hubs (their
+        velocities) ``(r, e_z ḣ)``, for the wheel centres (their positions) ``(0, r)``, where
+        r = r0 + e_z·h is the point's chassis-frame offset below h of slide travel (0 for a
+        body site, s for a hub, s + t for a wheel centre). B is linear in ``qpos`` and
+        ``qvel``: ``B = B0 + qpos Pq + qvel Pv``.
+        """
+        nq, nv = model.nq, model.nv
+        b0 = np.zeros((6, 12))
+        b0[:3, :4], b0[:3, 4:8], b0[3:, 8:] = self.site_r.T, self.hub_r.T, self.hub_r.T
+        p_q, p_v = np.zeros((nq, 6, 12)), np.zeros((nv, 6, 12))
+        for c in range(4):
+            p_q[self.q_susp[c], 2, 4 + c] = 1.0  # hub offset: s
+            p_q[self.q_susp[c], 5, 8 + c] = 1.0  # wheel centre offset: s + t
+            p_q[self.q_tyre[c], 5, 8 + c] = 1.0
+            p_v[self.v_susp[c], 5, 4 + c] = 1.0  # hub slide rate ṡ along e_z
+        self._b0 = b0.reshape(72)
+        self._p_q, self._p_v = p_q.reshape(nq, 72), p_v.reshape(nv, 72)
+        # ω (3) → [ω]× | I (3 × 6, row-major), R @ that = [W | R]
+        skew = np.zeros((3, 3, 6))
+        for k in range(3):
+            skew[k, :, :3] = np.cross(np.eye(3)[k], np.eye(3)).T  # column j: e_k × e_j
+        self._skew = skew.reshape(3, 18)
+        self._identity = np.concatenate((np.zeros((3, 3)), np.eye(3)), axis=1).reshape(18)
         xyz = np.arange(3)[:, None]
-        # sensordata addresses (3, 8) of the body-site and hub velocities, (3, 4) of the
-        # wheel centres, (12,) of strokes, stroke rates and tyre travels
-        self._vel_adr = np.concatenate((adr["body_vel"], adr["hub_vel"]))[None, :] + xyz
-        self._pos_adr = adr["wheel_pos"][None, :] + xyz
+        # sensordata addresses (3, 12): body-site and hub velocities, wheel-centre positions;
+        # (12,) of strokes and tyre travels, (4,) of stroke rates
+        self._point_adr = (
+            np.concatenate((adr["body_vel"], adr["hub_vel"], adr["wheel_pos"]))[None, :] + xyz
+        )
         self._joint_adr = np.concatenate((adr["susp_pos"], adr["tyre_pos"]))
         self._rate_adr = adr["susp_vel"]
+        # the quaternion's outer product (16) → the rotation matrix (9, row-major)
+        self._rot = np.zeros((16, 9))
+        for entry, (terms, coefs) in enumerate(zip(_ROT_TERMS, _ROT_COEF, strict=True)):
+            for term, coef in zip(terms, coefs, strict=True):
+                self._rot[term, entry] += coef
 
     @staticmethod
     def _check_tree(model) -> None:
@@ -115,35 +144,30 @@ class StateSensors:
     def fill(self, qpos: np.ndarray, qvel: np.ndarray, out: np.ndarray) -> None:
         """Write the sensors of the state ``(qpos, qvel)`` (n_sim, ·) into ``out``.
 
-        The 12 points — body sites, hubs, wheel centres, each ×4 corners — are columns at
-        chassis-frame offsets r = r0 + e_z·h, h the slide travel below them (0, s, s + t),
-        moving at ω × r + e_z·ḣ in the chassis frame; one stacked product with the chassis
-        rotation R turns those velocities and offsets into world ones. Few, whole-array
-        operations: each costs about a microsecond whatever its size.
+        Three stacked products per car (:meth:`_products`): the rotation matrix from the
+        quaternion's outer product, ``[W | R]`` from it and ω, and every point from
+        ``[W | R]`` and B. Few, whole-array operations: each costs a few microseconds
+        whatever its size. A stacked product is one small product per car, so a car's bits
+        do not depend on the batch around it.
         """
         n = qpos.shape[0]
         quat = qpos[:, 3:7]
-        outer = (quat[:, :, None] * quat[:, None, :]).reshape(n, 16)  # q qᵀ
-        rot = (outer[:, _ROT_TERMS] * _ROT_COEF).sum(axis=2)  # (n, 9), row-major
+        outer = quat[:, :, None] * quat[:, None, :]  # q qᵀ (n, 4, 4)
+        rot = np.matmul(outer.reshape(n, 1, 16), self._rot).reshape(n, 3, 3)
         #: the chassis z axis in the world (n, 3) of the state last filled in
-        self.chassis_z = rot[:, 2::3]
-        omega = qvel[:, None, 3:6]  # body-frame angular velocity
-        travel = np.take(qpos, self._slide_q, axis=1)  # s (4), t (4)
-        rate = np.take(qvel, self._slide_v, axis=1)  # ṡ, ṫ
-        out[:, self._joint_adr] = travel
-        out[:, self._rate_adr] = rate[:, :4]
-        travel[:, 4:] += travel[:, :4]  # hubs at s, wheel centres at s + t
-        rate[:, 4:] += rate[:, :4]
-        local = np.empty((n, 3, 24))
-        local[:, :, :12] = np.matmul(omega, self._cross_r0).reshape(n, 3, 12)  # ω × r0
-        local[:, 0, 4:12] += omega[:, :, 1] * travel  # ω × e_z·h = (ω_y h, −ω_x h, 0)
-        local[:, 1, 4:12] -= omega[:, :, 0] * travel
-        local[:, 2, 4:12] += rate
-        local[:, :, 12:] = self._r0
-        local[:, 2, 16:] += travel
-        world = np.matmul(rot.reshape(n, 3, 3), local)  # (n, 3, 24)
-        out[:, self._vel_adr] = world[:, :, :8] + qvel[:, :3, None]  # body sites, hubs
-        out[:, self._pos_adr] = world[:, :, 20:] + qpos[:, :3, None]  # wheel centres
+        self.chassis_z = rot[:, :, 2]
+        skew = np.matmul(qvel[:, None, 3:6], self._skew)  # [ω]× | 0 (n, 1, 18)
+        skew += self._identity
+        w_r = np.matmul(rot, skew.reshape(n, 3, 6))  # [W | R]
+        b = np.matmul(qpos[:, None, :], self._p_q)  # (n, 1, 72)
+        b += np.matmul(qvel[:, None, :], self._p_v)
+        b += self._b0
+        points = np.matmul(w_r, b.reshape(n, 6, 12))  # (n, 3, 12)
+        points[:, :, :8] += qvel[:, :3, None]  # body sites and hubs move with the chassis
+        points[:, :, 8:] += qpos[:, :3, None]  # wheel centres: where the chassis is
+        out[:, self._point_adr] = points
+        out[:, self._joint_adr] = qpos[:, self._slide_q]
+        out[:, self._rate_adr] = qvel[:, self.v_susp]
 
 
 def _rotation_terms() -> tuple[np.ndarray, np.ndarray]:

@@ -290,11 +290,14 @@ class MixedSkyhookUNS(Controller):
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
         self.crossovers = corner_crossovers(corners, params.get("crossovers_hz"))
+        self._neg_c_a = -self.c_a
 
     def force(self, s):
         use_sh = self.select_skyhook(s)
         self.mode[...] = ~use_sh
-        return np.where(use_sh, laws.skyhook(s.zs_dot, self.c_a), laws.uns(s.zu_dot, self.c_a))
+        # laws.skyhook (−c_a ż_s) where SH, laws.uns (−c_a ż_u) where UNS, as one product
+        # on the selected velocity: the same bits, two array operations instead of five
+        return self._neg_c_a * np.where(use_sh, s.zs_dot, s.zu_dot)
 
     def select_skyhook(self, s):  # pragma: no cover - abstract
         raise NotImplementedError
@@ -305,8 +308,12 @@ class FRSMixed(MixedSkyhookUNS):
 
     name = "frs"
 
+    def __init__(self, corners, **params):
+        super().__init__(corners, **params)
+        self._omega2 = (2 * np.pi * self.crossovers) ** 2  # (rad/s)², once
+
     def select_skyhook(self, s):
-        return laws.frs_selects_skyhook(s.zs_dot, s.zs_ddot, self.crossovers)
+        return laws.frs_selects_skyhook_omega2(s.zs_dot, s.zs_ddot, self._omega2)
 
 
 class FRSPrinted(MixedSkyhookUNS):

@@ -175,17 +175,23 @@ def frs_selects_skyhook(zs_dot, zs_ddot, crossovers) -> np.ndarray:
 
     SH where the vibration is "faster than" an even number of crossovers — for three: not
     faster than f1, or faster than f2 and not faster than f3. "Faster than ω" (eq. 4.8,
-    :func:`faster_than`) is ``(z̈_s / ż_s)² > ω²``, so the instantaneous ratio is formed
-    once and compared with every crossover (Hz, turned into rad/s); at ``ż_s = 0`` the
-    ratio is infinite (faster than every crossover) unless ``z̈_s = 0`` too (none).
+    :func:`faster_than`) is ``(z̈_s / ż_s)² > ω²``; crossovers in Hz. See
+    :func:`frs_selects_skyhook_omega2`.
     """
-    crossovers = np.asarray(crossovers, dtype=float)
+    omega2 = (2 * np.pi * np.asarray(crossovers, dtype=float)) ** 2
+    return frs_selects_skyhook_omega2(zs_dot, zs_ddot, omega2)
+
+
+def frs_selects_skyhook_omega2(zs_dot, zs_ddot, omega2) -> np.ndarray:
+    """:func:`frs_selects_skyhook` for the crossovers' squared angular frequencies
+    ``omega2`` ((rad/s)², shape (n_corner, k), +inf where a corner has fewer than k).
+
+    ``(z̈_s / ż_s)² > ω²`` is compared as ``z̈_s² > ω² ż_s²``, which needs no division and
+    gives the limits of the ratio at ``ż_s = 0``: faster than every crossover while
+    ``z̈_s ≠ 0``, than none when ``z̈_s = 0`` too, and never faster than a padded +inf
+    (``inf · 0`` is NaN, and a comparison with NaN is false).
+    """
     acc2 = zs_ddot * zs_ddot
     vel2 = zs_dot * zs_dot
-    moving = vel2 > 0
-    ratio2 = np.divide(acc2, vel2, out=np.where(acc2 > 0, np.inf, 0.0), where=moving)
-    omega2 = (2 * np.pi * crossovers) ** 2
-    odd = np.zeros(np.shape(zs_dot), dtype=bool)
-    for i in range(crossovers.shape[-1]):
-        odd ^= ratio2 > omega2[..., i]
-    return ~odd
+    faster = acc2[..., None] > omega2 * vel2[..., None]  # (…, k)
+    return ~np.logical_xor.reduce(faster, axis=-1)
