@@ -78,8 +78,9 @@ def _collected(draw):
 
 def _png(fig) -> bytes:
     buf = io.BytesIO()
-    # the figures lay themselves out (constrained layout): bbox_inches="tight" would draw
-    # each one twice to find its bounds
+    # no bbox_inches="tight": it would draw each figure twice to find its bounds. The
+    # per-case figures have fixed margins (their layout is the same for every case), the
+    # overview lays itself out (constrained layout, one more draw)
     fig.savefig(buf, format="png", dpi=DPI)
     _plt().close(fig)
     return buf.getvalue()
@@ -96,8 +97,15 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
         return None
     plt = _plt()
     thesis = full_car_table(road, speed)
-    fig = plt.figure(figsize=(11, 7.5), layout="constrained")
-    grid = fig.add_gridspec(2, 4, height_ratios=[1.2, 1])
+    # fixed margins, from the longest name: room for the legend on the right and the bottom
+    # row's turned names (a constrained layout drew the figure once more: a third of its
+    # time, measured)
+    longest = max(len(display_name(c)) for c in ["passive", *controllers])
+    fig = plt.figure(figsize=(11, 7.5))
+    grid = fig.add_gridspec(
+        2, 4, height_ratios=[1.2, 1], left=0.06, right=0.945 - 0.0068 * (longest + 2),
+        top=0.955, bottom=0.035 + 0.0075 * longest, hspace=0.3, wspace=0.34,
+    )  # fmt: skip
     ax = fig.add_subplot(grid[0, :])
     width = 0.8 / len(controllers)
     x = np.arange(len(FINDING_KEYS))
@@ -212,7 +220,9 @@ def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
     if not shown:
         return None
     plt = _plt()
-    fig, axes = plt.subplots(2, 2, figsize=(12, 7.5), layout="constrained")
+    # fixed margins (as figure_png's): the legend in the bottom one
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7.5))
+    fig.subplots_adjust(left=0.065, right=0.955, top=0.92, bottom=0.13, hspace=0.36, wspace=0.3)
     for i, (c, s) in enumerate(shown.items()):
         colour = (
             PASSIVE_COLOUR if c == "passive" else law_colour(i - 1 if "passive" in shown else i)
@@ -242,7 +252,7 @@ def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
         ax.grid(alpha=0.3)
     # one legend for the four panels, outside them: nine laws do not fit inside one
     handles, labels = axes[1, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(shown), 9), fontsize=8)
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(shown), 9), fontsize=8)
     fig.suptitle(f"{road}, {speed:g} km/h: time histories and spectra (first road seed)")
     return _png(fig)
 
