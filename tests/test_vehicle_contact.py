@@ -96,6 +96,28 @@ def test_patch_puts_the_probe_centre_on_the_surface():
     assert 0.0 <= radius - centre_mid < d**2 / (8 * radius) + 0.02**2 / (8 * radius) + 1e-9
 
 
+def test_patch_normals_and_a_plan_at_one_lateral_position():
+    # the plan of several steps passes y once per probe (n_sim, n_probe), not per step: the
+    # patches must be those of y repeated for every step, bit for bit; the unit normals
+    # written beside them must be the planes' own (patch_normal of the quaternion MuJoCo
+    # is given), to rounding: a sign or component swapped in either is off by O(slope)
+    rng = np.random.default_rng(3)
+    x, y = np.arange(0.0, 3.0, 0.02), np.arange(-1.0, 1.0001, 0.02)
+    xx, yy = np.meshgrid(x, y)
+    grid = SurfaceGrid(x, y, 0.3 + 0.05 * np.sin(3 * xx) * np.cos(2 * yy), offset=0.3)
+    px = rng.uniform(0.5, 2.5, (5, 2, 4))  # (K steps, n_sim, n_probe)
+    py = rng.uniform(-0.8, 0.8, (2, 4))
+    travel = np.full((2, 4), 0.0167)
+    pos, quat, normal = np.zeros((5, 2, 4, 3)), np.zeros((5, 2, 4, 4)), np.zeros((5, 2, 4, 3))
+    write_patches(grid, px, py, travel, 0.02, pos, quat, normal)
+    pos_b, quat_b = np.zeros_like(pos), np.zeros_like(quat)
+    write_patches(grid, px, np.broadcast_to(py, px.shape), travel, 0.02, pos_b, quat_b)
+    np.testing.assert_array_equal(pos, pos_b)
+    np.testing.assert_array_equal(quat, quat_b)
+    assert np.abs(quat[..., 1:3]).max() > 0.01  # the planes are tilted both ways
+    np.testing.assert_allclose(normal, patch_normal(quat), rtol=0, atol=1e-15)
+
+
 def test_surface_grid_holds_heights_to_single_precision_of_their_offset():
     # the coefficients are float32 of h − offset: c0 = h − offset rounds by at most half a
     # float32 step, 2⁻²⁴·|h − offset|, and the cell differences c1…c3 by 2⁻²⁴ of theirs, so

@@ -135,19 +135,25 @@ class MultiSurfaceGrid:
         return c, u - ix, v - iy
 
 
-def write_patches(grid, x, y, travel, probe_radius: float, pos, quat) -> None:
+def write_patches(grid, x, y, travel, probe_radius: float, pos, quat, normal=None) -> None:
     """Put each probe's plane on the secant of C over its coming step (module docstring).
 
     Parameters
     ----------
     grid : SurfaceGrid or MultiSurfaceGrid
         The wheel-centre surface (one per simulation for a multi-grid).
-    x, y : ndarray, shape (..., n_sim, n_probe)
-        Probe centres now, m.
+    x : ndarray, shape (..., n_sim, n_probe)
+        Probe centres' x now, m.
+    y : ndarray, broadcastable to x
+        Probe centres' y, m: (n_sim, n_probe) for a plan of several steps at one y, whose
+        lateral cell lookups are then made once, not once per step.
     travel : ndarray, broadcastable to x
         Travel along x over the coming step, m (v·dt).
-    pos, quat : ndarray, shapes (n_sim, n_probe, 3) and (n_sim, n_probe, 4)
+    pos, quat : ndarray, shapes (..., n_sim, n_probe, 3) and (..., n_sim, n_probe, 4)
         Mocap position and orientation to write (w, x, y, z).
+    normal : ndarray, shape (..., n_sim, n_probe, 3), optional
+        Where to write the planes' unit normals (world frame), as :func:`patch_normal`
+        gives them from ``quat`` (to rounding).
     """
     d = np.maximum(travel, MIN_SECANT_M)
     ends = np.stack((x, x + d), axis=-1)  # (n_sim, n_probe, 2)
@@ -164,6 +170,11 @@ def write_patches(grid, x, y, travel, probe_radius: float, pos, quat) -> None:
     quat[..., 0] = norm + 1.0
     quat[..., 1] = g_y
     quat[..., 2] = -g_x
+    if normal is not None:  # N / |N|, N = (−g_x, −g_y, 1)
+        inv = 1.0 / norm
+        normal[..., 0] = -g_x * inv
+        normal[..., 1] = -g_y * inv
+        normal[..., 2] = inv
 
 
 def patch_normal(quat: np.ndarray) -> np.ndarray:

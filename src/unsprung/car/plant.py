@@ -20,7 +20,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from unsprung.car.contact import MultiSurfaceGrid, SurfaceGrid, patch_normal, write_patches
+from unsprung.car.contact import MultiSurfaceGrid, SurfaceGrid, write_patches
 from unsprung.car.kinematics import StateSensors
 from unsprung.car.sensing import ActuatorLag, RealisticSensing
 from unsprung.car.tyre import CONTACT_LENGTH_M, TYRE_WIDTH_M, wheel_centre_surface
@@ -305,13 +305,12 @@ class FullCarPlant:
         xy = self.sensordata[:, self._i_wheel_xy]  # (n_sim, 4, 2), positions now
         vx = self.sensordata[:, self._i_hub_vx]  # (n_sim, 4), the probes' speed along x
         x = xy[..., 0] + self._lookahead_t[:, None, None] * vx  # (K, n_sim, 4)
-        y = np.broadcast_to(xy[..., 1], x.shape)
         travel = self.cfg.timestep * vx
         write_patches(
-            self._grid, x, y, travel, self.info.probe_radius, self._plan_pos, self._plan_quat
-        )
+            self._grid, x, xy[..., 1], travel, self.info.probe_radius,
+            self._plan_pos, self._plan_quat, self._plan_normal,
+        )  # fmt: skip
         # the plane r_p below the probe centre's surface: gap = n·p − (n·P0 + r_p)
-        self._plan_normal[...] = patch_normal(self._plan_quat)
         self._plan_offset[...] = _dot(self._plan_normal, self._plan_pos) + self.info.probe_radius
 
     def _lateral_gains(self) -> None:
