@@ -243,6 +243,34 @@ def test_mixed_controllers_take_crossovers_from_the_corner():
         build_controller("frs", [IWM], crossovers_hz=(5.0, 1.0, 6.0))
 
 
+def test_frs_controller_switches_as_the_band_logic_and_applies_the_selected_law():
+    # the controller precomputes its crossovers' ω² (rad/s) and compares z̈² with ω²ż²: it
+    # must select where laws.frs_selects_skyhook (crossovers in Hz, the ratio formed) does,
+    # and apply −c_a ż_s there and −c_a ż_u elsewhere. Ratios spread evenly in log over
+    # 0.3–30 Hz put samples on both sides of every crossover (1.75, 8.72, 9.57 Hz and 1.6 Hz
+    # + padding); crossovers squared in Hz instead of rad/s would read "faster" below them.
+    from unsprung.linear.quarter_car import QuarterCar
+
+    front = QuarterCar(m_s=429.0, m_u=69.0, k_s=25e3, c_s=2500.0, k_t=300e3, c_t=100.0)
+    ctrl = build_controller("frs", [IWM, front])
+    rng = np.random.default_rng(11)
+    n = 4000
+    zs_dot = rng.normal(0.0, 0.2, (n, 2))
+    w = 2 * np.pi * np.exp(rng.uniform(np.log(0.3), np.log(30.0), (n, 2)))
+    zs_ddot = w * zs_dot * rng.choice([-1.0, 1.0], (n, 2))
+    zs_dot[:10] = 0.0  # at rest in velocity: the ratio's limits
+    zu_dot = rng.normal(0.0, 0.5, (n, 2))
+    zeros = np.zeros((n, 2))
+    state = CornerState(zs_dot, zs_ddot, zu_dot, zeros, zeros, zeros, zeros)
+    ctrl.reset(n, 1e-3)
+    force = ctrl(state)
+    sh = laws.frs_selects_skyhook(zs_dot, zs_ddot, ctrl.crossovers)
+    assert 0.1 < sh.mean() < 0.9  # both laws are used
+    np.testing.assert_array_equal(ctrl.mode, ~sh)
+    expected = np.where(sh, laws.skyhook(zs_dot, ctrl.c_a), laws.uns(zu_dot, ctrl.c_a))
+    np.testing.assert_array_equal(force, expected)
+
+
 def test_frs_printed_is_skyhook_above_f1_only():
     # Eq. 4.16 as printed: the (not faster than f2 and faster than f3) clause is empty for
     # f2 < f3, so the selector reduces to "faster than f1". On a pure sine of w rad/s,
