@@ -12,8 +12,9 @@ same axis (and the steering hinge, which turns the wheel about its own centre), 
 on its spin hinge at the tread's origin. The acceleration sensors still come from MuJoCo:
 they are those of the last step in either case.
 
-Everything is element by element (no matrix products), so a car's bits do not depend on
-the batch around it.
+The products are stacked, one small product per car (never one product over the batch,
+whose summation order a BLAS may choose by its size), so a car's bits do not depend on the
+batch around it.
 """
 
 from __future__ import annotations

@@ -220,7 +220,8 @@ def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
     if not shown:
         return None
     plt = _plt()
-    # fixed margins (as figure_png's): the legend in the bottom one
+    # fixed margins, as figure_png's (a constrained layout drew it once more); the legend
+    # goes below the panels
     fig, axes = plt.subplots(2, 2, figsize=(12, 7.5))
     fig.subplots_adjust(left=0.065, right=0.955, top=0.92, bottom=0.13, hspace=0.36, wspace=0.3)
     for i, (c, s) in enumerate(shown.items()):
