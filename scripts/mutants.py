@@ -768,6 +768,14 @@ MUTANTS: list[Mutant] = [
         ("tests/test_kinematics.py",),
     ),
     Mutant(
+        "kinematics-rotation-sign",
+        "the chassis rotation's R_02 entry takes 2xz − 2wy (the transposed entry's sign)",
+        "src/unsprung/car/kinematics.py",
+        "1: (x, y, w, z, -1), 2: (x, z, w, y, 1), 3: (x, y, w, z, 1),",
+        "1: (x, y, w, z, -1), 2: (x, z, w, y, -1), 3: (x, y, w, z, 1),",
+        ("tests/test_kinematics.py",),
+    ),
+    Mutant(
         "kinematics-wheel-without-tread",
         "the wheel centre is put at the hub, without the tread's travel below it",
         "src/unsprung/car/kinematics.py",

@@ -113,11 +113,6 @@ class StateSensors:
         )
         self._joint_adr = np.concatenate((adr["susp_pos"], adr["tyre_pos"]))
         self._rate_adr = adr["susp_vel"]
-        # the quaternion's outer product (16) → the rotation matrix (9, row-major)
-        self._rot = np.zeros((16, 9))
-        for entry, (terms, coefs) in enumerate(zip(_ROT_TERMS, _ROT_COEF, strict=True)):
-            for term, coef in zip(terms, coefs, strict=True):
-                self._rot[term, entry] += coef
 
     @staticmethod
     def _check_tree(model) -> None:
@@ -154,7 +149,7 @@ class StateSensors:
         n = qpos.shape[0]
         quat = qpos[:, 3:7]
         outer = quat[:, :, None] * quat[:, None, :]  # q qᵀ (n, 4, 4)
-        rot = np.matmul(outer.reshape(n, 1, 16), self._rot).reshape(n, 3, 3)
+        rot = np.matmul(outer.reshape(n, 1, 16), _QUAT_TO_ROT).reshape(n, 3, 3)
         #: the chassis z axis in the world (n, 3) of the state last filled in
         self.chassis_z = rot[:, :, 2]
         skew = np.matmul(qvel[:, None, 3:6], self._skew)  # [ω]× | 0 (n, 1, 18)
@@ -171,24 +166,24 @@ class StateSensors:
         out[:, self._rate_adr] = qvel[:, self.v_susp]
 
 
-def _rotation_terms() -> tuple[np.ndarray, np.ndarray]:
-    """Each entry of the rotation matrix of a unit quaternion (w, x, y, z) as a sum of four
-    signed terms of q qᵀ (flat index 4a + b), e.g. R_00 = w² + x² − y² − z² and
-    R_01 = 2xy − 2wz: the term indices (9, 4) and coefficients (9, 4)."""
+def _quaternion_to_rotation() -> np.ndarray:
+    """The (16, 9) matrix taking q qᵀ of a unit quaternion (w, x, y, z), flattened (index
+    4a + b), to its rotation matrix, row-major: each entry a sum of signed terms, e.g.
+    R_00 = w² + x² − y² − z² and R_01 = 2xy − 2wz."""
     w, x, y, z = range(4)
+    out = np.zeros((16, 9))
+    diagonal = {0: (1, 1, -1, -1), 4: (1, -1, 1, -1), 8: (1, -1, -1, 1)}  # ±w², ±x², ±y², ±z²
+    for entry, signs in diagonal.items():
+        for i, sign in enumerate(signs):
+            out[4 * i + i, entry] = sign
+    pairs = {  # 2ab + sign·2cd
+        1: (x, y, w, z, -1), 2: (x, z, w, y, 1), 3: (x, y, w, z, 1),
+        5: (y, z, w, x, -1), 6: (x, z, w, y, -1), 7: (y, z, w, x, 1),
+    }  # fmt: skip
+    for entry, (a, b, c, d, sign) in pairs.items():
+        out[4 * a + b, entry] = 2.0
+        out[4 * c + d, entry] = 2.0 * sign
+    return out
 
-    def sq(*signs):  # a diagonal entry: ±w², ±x², ±y², ±z²
-        return [4 * i + i for i in range(4)], list(signs)
 
-    def pair(a, b, c, d, sign):  # 2ab + sign·2cd, padded with zero terms
-        return [4 * a + b, 4 * c + d, 0, 0], [2.0, 2.0 * sign, 0.0, 0.0]
-
-    rows = [
-        sq(1, 1, -1, -1), pair(x, y, w, z, -1), pair(x, z, w, y, 1),
-        pair(x, y, w, z, 1), sq(1, -1, 1, -1), pair(y, z, w, x, -1),
-        pair(x, z, w, y, -1), pair(y, z, w, x, 1), sq(1, -1, -1, 1),
-    ]  # fmt: skip
-    return np.array([r[0] for r in rows]), np.array([r[1] for r in rows], dtype=float)
-
-
-_ROT_TERMS, _ROT_COEF = _rotation_terms()
+_QUAT_TO_ROT = _quaternion_to_rotation()
