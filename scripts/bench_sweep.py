@@ -26,22 +26,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from unsprung.car.tyre import wheel_centre_surface
-from unsprung.road.variant import RoadVariant
+from unsprung.study.bench.sweep import bench_sweep_spec, warm_roads
 from unsprung.study.sweep.batch import run_batch
 from unsprung.study.sweep.run import run_sweep
 from unsprung.study.sweep.spec import parse_sweep, plan_batches
-
-CONTROLLERS = ["passive", "sh", "uns", "frs", "stft"]
-
-
-def spec(runs: int) -> dict:
-    seeds = list(range(1, runs // len(CONTROLLERS) + 1))
-    return {
-        "sweep": {"name": "bench", "batch_size": 20},
-        "base": {"road": "gerotek_fatigue", "speed_kmh": 60},
-        "axes": {"controller": CONTROLLERS, "seed": seeds},
-    }
 
 
 def pool_wall(sweep, workers: int) -> float:
@@ -70,12 +58,9 @@ def main(argv: list[str]) -> int:
     p.add_argument("--runs", type=int, default=200)
     p.add_argument("--json", action="store_true")
     args = p.parse_args(argv)
-    sweep = parse_sweep(spec(args.runs), Path("bench.toml"))
+    sweep = parse_sweep(bench_sweep_spec(args.runs), Path("bench.toml"))
     cores = os.cpu_count() or 1
-    # build every road and its tyre surface into the cache first, so that no timed run pays
-    # for a grid the others read from the cache
-    for seed in sorted({r["seed"] for r in sweep.runs}):
-        wheel_centre_surface(RoadVariant("gerotek_fatigue", seed).load(), 0.31, "enveloping")
+    warm_roads(sweep)
     out = {"runs": len(sweep.runs), "cores": cores}
     out["pool_wall_s"] = pool_wall(sweep, cores)
     out["engine_wall_s"] = engine_wall(sweep, cores)

@@ -123,6 +123,7 @@ LAWS = "src/unsprung/control/laws.py"
 CONTROLLERS = "src/unsprung/control/controllers.py"
 REGISTRY = "src/unsprung/control/registry.py"
 PLANT = "src/unsprung/car/plant.py"
+KERNELS = "src/unsprung/car/kernels.py"
 TRACE = "src/unsprung/car/trace.py"
 VEHICLE_PY = "src/unsprung/car/vehicle.py"
 WEIGHTING_PY = "src/unsprung/metrics/weighting.py"
@@ -356,9 +357,9 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "plant-treads-not-seated",
         "treads above their patch are left to fall freely for a step (the old contact)",
-        PLANT,
-        "        if not off.any():\n            return False\n",
-        "        if True:\n            return False\n",
+        KERNELS,
+        "        if not (gap > 0.0 or gap < -seat_depth):\n            continue\n",
+        "        if True:\n            continue\n",
         (FULL_CAR, TYRE),
     ),
     Mutant(
@@ -396,17 +397,17 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "tandem-base-ignored",
         "the ground patches read the single cam (no tandem: a base of 0)",
-        "src/unsprung/car/plant.py",
-        "        return tandem_half_base(deflection, self.info.wheel_radius)[None]",
-        "        return 0.0 * tandem_half_base(deflection, self.info.wheel_radius)[None]",
+        KERNELS,
+        "half_base = cam_shift * (radius * (q_ra2 * rho + q_ra1 * math.sqrt(rho)))",
+        "half_base = 0.0 * cam_shift * (radius * (q_ra2 * rho + q_ra1 * math.sqrt(rho)))",
         (SIMULATE,),
     ),
     Mutant(
         "tandem-base-static",
         "the tandem base is the static one, whatever the load (a fixed comb)",
-        "src/unsprung/car/plant.py",
-        "        deflection = self.qpos[:, self._q_tyre] - self._hang_q  # the state now: one step",
-        "        deflection = self.info.f_z0 / self.info.k_t + 0.0 * self.qpos[:, self._q_tyre]",
+        KERNELS,
+        "rho = max(qpos[i, q_tyre[c]] - hang_q[c], 0.0) / radius",
+        "rho = (0.0 * qpos[i, q_tyre[c]] - hang_q[c]) / radius",
         (SIMULATE,),
     ),
     Mutant(
@@ -786,49 +787,53 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "kinematics-slide-cross-sign",
         "the hub's offset below the chassis takes its slide travel with the wrong sign (ω × e_z·s)",
-        "src/unsprung/car/kinematics.py",
-        "p_q[self.q_susp[c], 2, 4 + c] = 1.0",
-        "p_q[self.q_susp[c], 2, 4 + c] = -1.0",
+        KERNELS,
+        "hz = s + hub_r[c, 2]",
+        "hz = -s + hub_r[c, 2]",
         ("tests/test_kinematics.py",),
     ),
     Mutant(
         "kinematics-no-slide-rate",
         "the hub velocity from the state leaves out the suspension's slide rate",
-        "src/unsprung/car/kinematics.py",
-        "p_v[self.v_susp[c], 5, 4 + c] = 1.0",
-        "p_v[self.v_susp[c], 5, 4 + c] = 0.0",
+        KERNELS,
+        "(hub + wr[r, 5] * s_rate)",
+        "(hub + 0.0 * s_rate)",
         ("tests/test_kinematics.py", FULL_CAR),
     ),
     Mutant(
         "kinematics-skew-transposed",
         "the angular-velocity cross product is built transposed (−ω × r)",
-        "src/unsprung/car/kinematics.py",
-        "skew[k, :, :3] = np.cross(np.eye(3)[k], np.eye(3)).T",
-        "skew[k, :, :3] = np.cross(np.eye(3)[k], np.eye(3))",
+        KERNELS,
+        "            wr[r, 0] = wr[r, 4] * oz - wr[r, 5] * oy\n"
+        "            wr[r, 1] = -wr[r, 3] * oz + wr[r, 5] * ox\n"
+        "            wr[r, 2] = wr[r, 3] * oy - wr[r, 4] * ox\n",
+        "            wr[r, 0] = -(wr[r, 4] * oz - wr[r, 5] * oy)\n"
+        "            wr[r, 1] = -(-wr[r, 3] * oz + wr[r, 5] * ox)\n"
+        "            wr[r, 2] = -(wr[r, 3] * oy - wr[r, 4] * ox)\n",
         ("tests/test_kinematics.py",),
     ),
     Mutant(
         "kinematics-rotation-sign",
         "the chassis rotation's R_02 entry takes 2xz − 2wy (the transposed entry's sign)",
-        "src/unsprung/car/kinematics.py",
-        "1: (x, y, w, z, -1), 2: (x, z, w, y, 1), 3: (x, y, w, z, 1),",
-        "1: (x, y, w, z, -1), 2: (x, z, w, y, -1), 3: (x, y, w, z, 1),",
+        KERNELS,
+        "wr[0, 5] = 2.0 * (w * y) + 2.0 * (x * z)",
+        "wr[0, 5] = -2.0 * (w * y) + 2.0 * (x * z)",
         ("tests/test_kinematics.py",),
     ),
     Mutant(
         "kinematics-wheel-without-tread",
         "the wheel centre is put at the hub, without the tread's travel below it",
-        "src/unsprung/car/kinematics.py",
-        "p_q[self.q_tyre[c], 5, 8 + c] = 1.0",
-        "p_q[self.q_tyre[c], 5, 8 + c] = 0.0",
+        KERNELS,
+        "wz = (s + t) + hub_r[c, 2]",
+        "wz = (s + 0.0 * t) + hub_r[c, 2]",
         ("tests/test_kinematics.py",),
     ),
     Mutant(
         "contact-normal-y-sign",
         "the patches' unit normals are written with the lateral slope's sign flipped",
-        "src/unsprung/car/contact.py",
-        "normal[..., 1] = -g_y * inv",
-        "normal[..., 1] = g_y * inv",
+        KERNELS,
+        "        -g_y * inv,\n",
+        "        g_y * inv,\n",
         ("tests/test_vehicle_contact.py",),
     ),
     Mutant(
@@ -842,17 +847,17 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "contact-grid-offset-dropped",
         "the patches are put at the single-precision grid's heights without its offset",
-        "src/unsprung/car/contact.py",
-        "h = _height(c, fx, fy) + grid.offset",
-        "h = _height(c, fx, fy)",
+        KERNELS,
+        "            h[e] = he + g[5]\n",
+        "            h[e] = he\n",
         ("tests/test_vehicle_contact.py",),
     ),
     Mutant(
         "contact-tandem-offset-dropped",
         "the enveloping tyre's patches are put at the grid's heights without its offset",
-        "src/unsprung/car/contact.py",
-        "h = 0.5 * (_height(c, fx, fy) + grid.offset).sum(axis=-1)",
-        "h = 0.5 * (_height(c, fx, fy) + 0.0 * grid.offset).sum(axis=-1)",
+        KERNELS,
+        "h[e] = 0.5 * ((ha + g[5]) + (hb + g[5]))",
+        "h[e] = 0.5 * (ha + hb)",
         (TYRE_ENVELOPE,),
     ),
     Mutant(
@@ -1046,9 +1051,9 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "seat-from-above-only",
         "a tread that lands inside its patch is left there (its load lags the landing a step)",
-        "src/unsprung/car/plant.py",
-        "off = (gap > 0.0) | (gap < -SEAT_DEPTH_M)",
-        "off = gap > 0.0",
+        KERNELS,
+        "if not (gap > 0.0 or gap < -seat_depth):",
+        "if not (gap > 0.0):",
         (FULL_CAR,),
     ),
     Mutant(

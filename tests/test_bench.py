@@ -16,6 +16,7 @@ KEYS = {
     "stft_per_corner_us_10car", "peer_s_per_sim_s", "mujoco_s_per_sim_s", "peer_vdv_v",
     "mujoco_vdv_v", "one_run_peak_rss_mb", "ratio_closed_loop_uns_to_bare_road",
     "ratio_closed_loop_uns_to_bare_plane", "ratio_peer_to_mujoco_per_sim_s",
+    "first_run_cold_s", "first_run_warm_s", "compile_s",
 }  # fmt: skip
 
 
@@ -26,6 +27,10 @@ def test_quick_benchmark_has_every_figure():
         assert math.isfinite(res[key]) and res[key] > 0, key
     # the scipy peer is a cross-check too: the same car, the same UNS law, a small road
     assert abs(res["peer_vdv_v"] / res["mujoco_vdv_v"] - 1) < 0.05
+    # the kernels are compiled once and then loaded from numba's cache: the warm run skips
+    # the 2.7 s of compiling (measured: cold 3.6 s, warm 0.8 s); a cache that is not written
+    # or not found compiles again in the warm run, leaving compile_s near 0
+    assert res["compile_s"] > 0.3 * res["first_run_cold_s"]
 
 
 def test_worker_processes_give_the_in_process_kpis(tmp_path):

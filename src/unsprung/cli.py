@@ -12,7 +12,7 @@ import importlib
 import sys
 
 from unsprung import __version__
-from unsprung.errors import InputError, SimulationError
+from unsprung.errors import InputError, KernelError, SimulationError
 
 #: Sub-command modules, in the order ``unsprung --help`` lists them.
 COMMANDS = ("compare", "sweep", "run", "replay", "qc", "roads", "metrics", "bench", "cache")
@@ -50,6 +50,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except SimulationError as exc:
         print(f"unsprung: simulation failed: {exc}", file=sys.stderr)
+        return 1
+    except KernelError as exc:
+        print(f"unsprung: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("unsprung: interrupted", file=sys.stderr)

@@ -3,7 +3,8 @@
 ``InputError`` is bad input from a user (a file, a field, an argument): the CLI prints its
 message on one line and exits with status 2. ``SimulationError`` is physics that went
 wrong (NaN, a MuJoCo warning, a wheel off the ground too long): the CLI exits with status 1
-and a short report.
+and a short report. ``KernelError`` is an installation whose numba cannot compile the
+per-step kernels: the CLI says so on one line and exits with status 1.
 """
 
 from __future__ import annotations
@@ -48,3 +49,7 @@ class SimulationError(RuntimeError):
             where.append(f"t = {time_s:.3f} s")
         prefix = f"{', '.join(where)}: " if where else ""
         super().__init__(prefix + reason)
+
+
+class KernelError(RuntimeError):
+    """numba could not compile (or load) one of the plant's per-step kernels."""

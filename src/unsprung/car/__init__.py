@@ -6,7 +6,9 @@
   wheel-centre surface (``SurfaceGrid``, ``write_patches``);
 - :mod:`~unsprung.car.tyre`: the surface the wheel centre rides on, rigid or enveloping;
 - :mod:`~unsprung.car.config`: :class:`SimConfig` (steps, rates, driver, checks);
-- :mod:`~unsprung.car.kinematics`: the position and velocity sensors, from the state in numpy;
+- :mod:`~unsprung.car.kinematics`: the position and velocity sensors, from the state;
+- :mod:`~unsprung.car.kernels`: the per-step work between MuJoCo's steps (sensors from the
+  state, ground patches, tread seating), compiled with numba;
 - :mod:`~unsprung.car.sensing`: realistic sensing (noisy accelerometers, integrated
   velocities) and a lagging actuator;
 - :mod:`~unsprung.car.recorder`: a batch's record of every recorded step, in a temporary file;

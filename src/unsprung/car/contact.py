@@ -14,16 +14,18 @@ and where C has a kink — a wheel starting to pivot on a pothole's edge — the
 the new slope during the step in which the kink lies, not a step late. C is interpolated
 bilinearly between its grid points.
 
-This runs every physics step in Python, so it is written for few numpy calls: the bilinear
-coefficients of every cell are precomputed (``c0 + c1·fx + c2·fy + c3·fx·fy``), one gather
-per step fetches them, and the plane's orientation is written as the unnormalised
-quaternion ``(|N| + 1, g_y, −g_x, 0)`` of the normal ``N = (−g_x, −g_y, 1)`` (MuJoCo
-normalises mocap quaternions where it uses them).
+This runs every physics step, compiled (:mod:`unsprung.car.kernels`): the bilinear
+coefficients of every cell are precomputed (``c0 + c1·fx + c2·fy + c3·fx·fy``), and the
+plane's orientation is written as the unnormalised quaternion ``(|N| + 1, g_y, −g_x, 0)`` of
+the normal ``N = (−g_x, −g_y, 1)`` (MuJoCo normalises mocap quaternions where it uses them).
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba.typed import List
+
+from unsprung.car import kernels
 
 #: Shortest travel the secant is taken over, m (below it, the tangent to 1e-4 m).
 MIN_SECANT_M = 1e-4
@@ -69,6 +71,14 @@ class SurfaceGrid:
         self._u_max = self.nx - 1 - 1e-9
         self._v_max = self.ny - 1 - 1e-9
 
+    def constants(self) -> tuple[float, ...]:
+        """What the kernels read of the grid beside its coefficients: x0, y0 (m), 1/dx,
+        1/dy (1/m), dy (m), offset (m), the largest in-grid u and v, cells per row."""
+        return (
+            self.x0, self.y0, 1.0 / self.dx, 1.0 / self.dy, self.dy, self.offset,
+            self._u_max, self._v_max, float(self.nx - 1),
+        )  # fmt: skip
+
     def _cells(self, x, y):
         u = np.minimum(np.maximum((x - self.x0) * (1.0 / self.dx), 0.0), self._u_max)
         v = np.minimum(np.maximum((y - self.y0) * (1.0 / self.dy), 0.0), self._v_max)
@@ -90,106 +100,72 @@ class SurfaceGrid:
 
 
 class MultiSurfaceGrid:
-    """Several :class:`SurfaceGrid` s, one per simulation of a batch.
+    """Several :class:`SurfaceGrid` s, one per simulation of a batch, as the kernels read them.
 
-    ``sim_grid[i]`` is the grid of simulation i. Lookups take coordinates of shape
-    ``(..., n_sim, *trailing)``; every per-grid constant is gathered per simulation once,
-    shaped to broadcast against them. The grids' coefficients stay where they are (mapped
-    from the cache, shared between processes): a lookup gathers from each grid for its own
-    simulations.
+    ``sim_grid[i]`` is the grid of simulation i. The grids' coefficients stay where they
+    are (mapped from the cache, shared between processes), gathered in :attr:`coefs` (a
+    numba typed list, read-only views); :attr:`grid_of` (n_sim,) indexes it per simulation
+    and :attr:`constants` (n_sim, 9) holds each simulation's :meth:`SurfaceGrid.constants`.
     """
 
-    def __init__(self, grids: list[SurfaceGrid], sim_grid, trailing: int = 2):
-        sim_grid = np.asarray(sim_grid, dtype=np.intp)
+    def __init__(self, grids: list[SurfaceGrid], sim_grid):
         self.grids = list(grids)
-        self._sims = [np.flatnonzero(sim_grid == j) for j in range(len(grids))]
-        shape = (sim_grid.size,) + (1,) * trailing  # broadcast against (..., n_sim, 4, 2)
+        self.grid_of = np.asarray(sim_grid, dtype=np.intp)
+        self.coefs = List()
+        for grid in self.grids:
+            self.coefs.append(_read_only(grid.coef))
+        self.constants = np.array([self.grids[j].constants() for j in self.grid_of])
 
-        def per_sim(values):
-            return np.asarray(values, dtype=float)[sim_grid].reshape(shape)
 
-        self.x0 = per_sim([g.x0 for g in grids])
-        self.y0 = per_sim([g.y0 for g in grids])
-        self.inv_dx = 1.0 / per_sim([g.dx for g in grids])
-        self.inv_dy = 1.0 / per_sim([g.dy for g in grids])
-        self.dy = per_sim([g.dy for g in grids])
-        self.offset = per_sim([g.offset for g in grids])
-        self._u_max = per_sim([g._u_max for g in grids])
-        self._v_max = per_sim([g._v_max for g in grids])
-        self._row = np.asarray([g.nx - 1 for g in grids])[sim_grid].reshape(shape)
-
-    def _cells(self, x, y):
-        u = np.minimum(np.maximum((x - self.x0) * self.inv_dx, 0.0), self._u_max)
-        v = np.minimum(np.maximum((y - self.y0) * self.inv_dy, 0.0), self._v_max)
-        ix = u.astype(np.intp)
-        iy = v.astype(np.intp)
-        cell = iy * self._row + ix
-        sim_axis = cell.ndim - self.x0.ndim
-        if len(self.grids) == 1:
-            c = self.grids[0].coef[cell]
-        else:
-            c = np.empty((*cell.shape, 4), dtype=np.float32)
-            for grid, sims in zip(self.grids, self._sims, strict=True):
-                rows = (slice(None),) * sim_axis + (sims,)
-                c[rows] = grid.coef[cell[rows]]
-        return c, u - ix, v - iy
+def _read_only(coef: np.ndarray) -> np.ndarray:
+    """A read-only plain-ndarray view (one numba type for mapped and in-memory grids)."""
+    view = np.asarray(coef, dtype=np.float32).view(np.ndarray)
+    view.flags.writeable = False
+    return view
 
 
 def write_patches(
-    grid, x, y, travel, probe_radius: float, pos, quat, normal=None, half_base=None
+    grid: SurfaceGrid, x, y, travel, probe_radius: float, pos, quat, normal=None, half_base=None
 ) -> None:
     """Put each probe's plane on the secant of C over its coming step (module docstring).
 
+    The plant's kernel (:func:`unsprung.car.kernels.patch_plane`) over arrays of points on
+    one grid.
+
     Parameters
     ----------
-    grid : SurfaceGrid or MultiSurfaceGrid
-        The wheel-centre surface (one per simulation for a multi-grid).
-    x : ndarray, shape (..., n_sim, n_probe)
+    grid : SurfaceGrid
+        The wheel-centre surface.
+    x : ndarray, shape (..., n_probe)
         Probe centres' x now, m.
-    y : ndarray, broadcastable to x
-        Probe centres' y, m: (n_sim, n_probe) for a plan of several steps at one y, whose
-        lateral cell lookups are then made once, not once per step.
-    travel : ndarray, broadcastable to x
-        Travel along x over the coming step, m (v·dt).
-    pos, quat : ndarray, shapes (..., n_sim, n_probe, 3) and (..., n_sim, n_probe, 4)
+    y, travel : ndarray, broadcastable to x
+        Probe centres' y, m, and their travel along x over the coming step, m (v·dt).
+    pos, quat : ndarray, shapes (*x.shape, 3) and (*x.shape, 4)
         Mocap position and orientation to write (w, x, y, z).
-    normal : ndarray, shape (..., n_sim, n_probe, 3), optional
+    normal : ndarray, shape (*x.shape, 3), optional
         Where to write the planes' unit normals (world frame), as :func:`patch_normal`
         gives them from ``quat`` (to rounding).
     half_base : ndarray, broadcastable to x, optional
         Half the tandem base of an enveloping tyre, m (:func:`unsprung.car.tyre.tandem_half_base`):
         the surface is read as the mean of ``C(x ± half_base)``. None: C itself.
     """
-    d = np.maximum(travel, MIN_SECANT_M)
-    ends = np.stack((x, x + d), axis=-1)  # (..., n_sim, n_probe, 2)
-    if half_base is None:
-        c, fx, fy = grid._cells(ends, y[..., None])
-        h = _height(c, fx, fy) + grid.offset
-        g_y = ((c[..., 2] + c[..., 3] * fx) * (0.5 / grid.dy)).sum(axis=-1)  # the ends' mean
-    else:  # the two cams at each end: (..., n_sim, n_probe, 2 ends, 2 cams)
-        base = np.stack((-half_base, half_base), axis=-1)[..., None, :]
-        c, fx, fy = grid._cells(ends[..., None] + base, y[..., None, None])
-        h = 0.5 * (_height(c, fx, fy) + grid.offset).sum(axis=-1)  # offset: (n_sim, 1, 1, 1)
-        g_y = ((c[..., 2] + c[..., 3] * fx) * (0.25 / grid.dy)).sum(axis=(-2, -1))
-    g_x = (h[..., 1] - h[..., 0]) / d
-    norm = np.sqrt(1.0 + g_x * g_x + g_y * g_y)
-    pos[..., 0] = x + 0.5 * d
-    pos[..., 1] = y
-    # the plane r_p below C along its normal is r_p·|N| below C vertically
-    pos[..., 2] = 0.5 * (h[..., 0] + h[..., 1]) - probe_radius * norm
-    quat[..., 0] = norm + 1.0
-    quat[..., 1] = g_y
-    quat[..., 2] = -g_x
-    if normal is not None:  # N / |N|, N = (−g_x, −g_y, 1)
-        inv = 1.0 / norm
-        normal[..., 0] = -g_x * inv
-        normal[..., 1] = -g_y * inv
-        normal[..., 2] = inv
-
-
-def _height(c: np.ndarray, fx: np.ndarray, fy: np.ndarray) -> np.ndarray:
-    """The bilinear interpolant from its cell coefficients (less the grid's offset)."""
-    return c[..., 0] + c[..., 2] * fy + (c[..., 1] + c[..., 3] * fy) * fx
+    x = np.asarray(x, dtype=float)
+    flat = [
+        np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), x.shape)).ravel()
+        for a in (x, y, travel, -1.0 if half_base is None else half_base)
+    ]
+    multi = MultiSurfaceGrid([grid], np.zeros(x.size, dtype=np.intp))
+    out = np.empty((x.size, 9))
+    kernels.patch_planes(
+        multi.coefs, multi.grid_of, multi.constants, *flat, float(probe_radius),
+        MIN_SECANT_M, out,
+    )  # fmt: skip
+    out = out.reshape(*x.shape, 9)
+    pos[...] = out[..., 0:3]
+    quat[..., 0:3] = out[..., 3:6]
+    quat[..., 3] = 0.0
+    if normal is not None:
+        normal[...] = out[..., 6:9]
 
 
 def patch_normal(quat: np.ndarray) -> np.ndarray:

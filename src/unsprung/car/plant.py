@@ -20,15 +20,18 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from unsprung.car.contact import MultiSurfaceGrid, SurfaceGrid, write_patches
+from unsprung.car import kernels
+from unsprung.car.contact import MIN_SECANT_M, MultiSurfaceGrid, SurfaceGrid
 from unsprung.car.kinematics import StateSensors
 from unsprung.car.sensing import ActuatorLag, RealisticSensing
 from unsprung.car.tyre import (
     CAM_HEIGHT,
     CAM_LENGTH,
     CAM_ORDER,
+    CAM_SHIFT,
+    Q_RA1,
+    Q_RA2,
     TYRE_WIDTH_M,
-    tandem_half_base,
     wheel_centre_surface,
 )
 from unsprung.car.vehicle import CORNERS, CarInfo, corner_joint_index
@@ -133,12 +136,6 @@ def surface_grid(road, wheel_radius: float, tyre: str = "enveloping") -> Surface
     return grid
 
 
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Dot products along the last axis (3), element by element: the same bits for a car
-    whatever the batch around it (``einsum`` may sum in another order for another shape)."""
-    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
-
-
 class FullCarPlant:
     """Plant of the shared loop: ``n_sim`` cars, each on its own road at its own speed.
 
@@ -209,7 +206,10 @@ class FullCarPlant:
         self._lateral_gains()
         if contact == "tangent":
             self._init_patches()
-        self._place_cars()
+        try:  # the first calls of the per-step kernels compile them (or load them cached)
+            self._place_cars()
+        except kernels.NUMBA_ERRORS as exc:
+            raise kernels.compile_failure(exc) from exc
         self._all_active_until = int(self.n_control.min())
 
     def _index(self, model) -> None:
@@ -256,116 +256,73 @@ class FullCarPlant:
         distinct = list({id(r): r for r in self.roads}.values())
         index = {id(r): i for i, r in enumerate(distinct)}
         grids = [surface_grid(r, info.wheel_radius, self.cfg.tyre) for r in distinct]
-        # the enveloping tyre reads its surface at two cams per point: one more trailing axis
-        self._tandem = self.cfg.tyre == "enveloping"
-        trailing = 3 if self._tandem else 2
-        self._grid = MultiSurfaceGrid(grids, [index[id(r)] for r in self.roads], trailing)
+        self._grid = MultiSurfaceGrid(grids, [index[id(r)] for r in self.roads])
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.mocap_quat = self.batch.bind("mocap_quat")
+        self._tandem = self.cfg.tyre == "enveloping"
         k = self._plan_steps = 1 if self._tandem else self.cfg.patch_lookahead
-        self._lookahead_t = np.arange(k) * self.cfg.timestep
+        self._passes = TANDEM_PASSES if self._tandem else 1
         self._plan_pos = np.zeros((k, self.n_sim, 4, 3))
         self._plan_quat = np.zeros((k, self.n_sim, 4, 4))
         self._plan_normal = np.zeros((k, self.n_sim, 4, 3))
         self._plan_offset = np.zeros((k, self.n_sim, 4))
         self._patch_step = 0
         self._hang_q = self.info.tyre_hang_q
+        sensors = self._state_sensors
+        adr = sensors.constants[5:]  # body_vel, hub_vel, wheel_pos, susp_pos, tyre_pos, ...
+        # what the kernel reads (unsprung.car.kernels._plan_car and _seat_car, in this order)
+        self._patch_constants = (
+            adr[2], adr[1], sensors.constants[3], np.asarray(self._hang_q, dtype=float),
+            float(self.cfg.timestep), float(info.probe_radius), MIN_SECANT_M, self._tandem,
+            float(info.wheel_radius), CAM_SHIFT, Q_RA1, Q_RA2,
+            np.asarray(self._v_tyre, dtype=np.intp), adr[4],
+        )  # fmt: skip
         patch = [self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS]
         if patch != [0, 1, 2, 3]:
             raise ValueError(f"the ground patches must be the first four mocap bodies, got {patch}")
 
     def update_patches(self) -> None:
-        """Put each ground patch under its probe for the coming step (:mod:`unsprung.car.contact`).
+        """Put each ground patch under its probe for the coming step and seat the treads on
+        them (:mod:`unsprung.car.contact`; compiled: :func:`unsprung.car.kernels.update_patches`).
 
         Patches are planned ``patch_lookahead`` steps at a time, for probe positions
-        extrapolated at their current speed along x, and copied in step by step: one
-        vectorised plan every few steps costs less Python than one per step. The
-        enveloping tyre plans every step: its tandem base follows the tyre's deflection,
-        which a plan could only extrapolate — through a landing, where the base grows from
-        0 within a millisecond, 10 steps of it put loaded wheels up to 10 mm off the surface
-        their deflection gives.
+        extrapolated at their current speed along x, and copied in step by step. The
+        enveloping tyre plans every step: its tandem base (half of it
+        :func:`unsprung.car.tyre.tandem_half_base`) follows the tyre's deflection, which a
+        plan could only extrapolate — through a landing, where the base grows from 0 within
+        a millisecond, 10 steps of it put loaded wheels up to 10 mm off the surface their
+        deflection gives. And a seated tread has a new deflection, so a new base: a car
+        whose treads were seated is planned again from the seated state and seated on
+        that, up to :data:`TANDEM_PASSES` times, until none of its treads moves.
+
+        **Seating** (the massless-tread limit). The tyre is a spring in series with the
+        contact, and the 1 kg below the spring is only there to carry the contact. A MuJoCo
+        contact pushes only if it already penetrates when the step starts, so a tread a hair
+        above its patch would fall freely for one step, pulled down by the spring at up to
+        20 000 m/s² (millimetres in 1 ms: the one-step load drops docs/physics.md
+        measures). A real tread follows the road at once while the spring is compressed; so
+        here a tread above its patch is moved down onto it along the tyre's axis (the
+        chassis z axis, :data:`SEAT_DEPTH_M` into the patch, so that the contact is active
+        when the step starts), and its velocity along the normal set to the patch's (zero:
+        the patch is the secant of the probe's path), no lower than where the tread of a
+        wheel in the air hangs. The tyre load is then a continuous function of where the
+        hub is against the wheel-centre surface, and zero in the air. A tread that starts
+        the step *inside* its patch by more than :data:`SEAT_DEPTH_M` — a wheel landing, or
+        a patch rising into a tread — is seated the same way, moved up: else its load would
+        lag the landing by a step (the spring still at its hanging length while the
+        contact has only begun to push the tread up), an error that scales with the step.
+        Treads in contact under load sit within the contact's own penetration of their
+        patch and move by micrometres. The sensors that read a tread (its travel, the
+        probe's position) are moved with it.
         """
-        k = self._patch_step % self._plan_steps
-        # a seated tread has a new deflection, so a new tandem base: the enveloping tyre plans
-        # again from the seated state and seats on that, until no tread moves (a car whose
-        # treads did not move gets the same plan, bit for bit, so a run does not depend on
-        # its batch)
-        for n in range(TANDEM_PASSES if self._tandem else 1):
-            if k == 0 or n:
-                self._plan_patches()
-            self.mocap_pos[...] = self._plan_pos[k]
-            self.mocap_quat[...] = self._plan_quat[k]
-            if not self._seat_treads(k):
-                break
-        self._patch_step += 1
-
-    def _seat_treads(self, k: int) -> bool:
-        """Seat each tread on its patch for the coming step (the massless-tread limit).
-
-        The tyre is a spring in series with the contact, and the 1 kg below the spring is
-        only there to carry the contact. A MuJoCo contact pushes only if it already
-        penetrates when the step starts, so a tread a hair above its patch would fall freely
-        for one step, pulled down by the spring at up to 20 000 m/s² (millimetres in 1 ms:
-        the one-step load drops docs/physics.md measures). A real tread follows the road at
-        once while the spring is compressed; so here a tread above its patch is moved down
-        onto it along the tyre's axis (:data:`SEAT_DEPTH_M` into it, so that the contact is
-        active when the step starts), and its normal velocity set to the patch's (zero: the
-        patch is the secant of the probe's path), no lower than where the tread of a wheel
-        in the air hangs. The tyre load is then a continuous function of where the hub is
-        against the wheel-centre surface, and zero in the air.
-
-        A tread that starts the step *inside* its patch by more than :data:`SEAT_DEPTH_M` —
-        a wheel landing, or a patch rising into a tread — is seated the same way, moved up:
-        else its load would lag the landing by a step (the spring still at its hanging length
-        while the contact has only begun to push the tread up), an error that scales with the
-        step. Treads in contact under load sit within the contact's own penetration of their
-        patch and move by micrometres.
-        """
-        normal = self._plan_normal[k]
-        probe = self.sensordata[:, self._i_wheel_pos]  # (n_sim, 4, 3), the state now
-        gap = (normal * probe).sum(axis=-1) - self._plan_offset[k]
-        off = (gap > 0.0) | (gap < -SEAT_DEPTH_M)  # above the patch, or landed in it
-        if not off.any():
-            return False
-        # whole-array operations, kept where a tread is above its patch: fewer numpy calls
-        # than gathering those treads first
-        axis = self._state_sensors.chassis_z[:, None, :]  # along which the tread slides
-        along = (normal * axis).sum(axis=-1)
-        q_now = self.qpos[:, self._q_tyre]
-        q = np.maximum(q_now - (gap + SEAT_DEPTH_M) / along, self._hang_q)
-        hub_vel = self.sensordata[:, self._i_hub_vel]
-        rate = np.where(q > self._hang_q, -(normal * hub_vel).sum(axis=-1) / along, 0.0)
-        q = np.where(off, q, q_now)
-        self.qpos[:, self._q_tyre] = q
-        self.qvel[:, self._v_tyre] = np.where(off, rate, self.qvel[:, self._v_tyre])
-        # the sensors that read the tread, as seated: its travel and the probe's position (the
-        # next plan reads the probes' x and y only, which seating does not move)
-        self.sensordata[:, self._i_tyre_pos] = q
-        self.sensordata[:, self._i_wheel_pos] += ((q - q_now) * off)[..., None] * axis
-        return True
-
-    def _plan_patches(self) -> None:
-        xy = self.sensordata[:, self._i_wheel_xy]  # (n_sim, 4, 2), positions now
-        vx = self.sensordata[:, self._i_hub_vx]  # (n_sim, 4), the probes' speed along x
-        x = xy[..., 0] + self._lookahead_t[:, None, None] * vx  # (K, n_sim, 4)
-        travel = self.cfg.timestep * vx
-        write_patches(
-            self._grid, x, xy[..., 1], travel, self.info.probe_radius,
-            self._plan_pos, self._plan_quat, self._plan_normal, self._half_base(),
+        grid = self._grid
+        kernels.update_patches(
+            self._patch_step % self._plan_steps, self._passes, self.qpos, self.qvel,
+            self.sensordata, self._state_sensors.chassis_z, self.mocap_pos, self.mocap_quat,
+            grid.coefs, grid.grid_of, grid.constants, self._plan_pos, self._plan_quat,
+            self._plan_normal, self._plan_offset, self._patch_constants, SEAT_DEPTH_M,
         )  # fmt: skip
-        # the plane r_p below the probe centre's surface: gap = n·p − (n·P0 + r_p)
-        self._plan_offset[...] = _dot(self._plan_normal, self._plan_pos) + self.info.probe_radius
-
-    def _half_base(self) -> np.ndarray | None:
-        """Half the enveloping tyre's tandem base for the coming step, m (1, n_sim, 4).
-
-        From the tyre's deflection now (the plan is one step: :meth:`update_patches`); None
-        for the rigid tyres.
-        """
-        if not self._tandem:
-            return None
-        deflection = self.qpos[:, self._q_tyre] - self._hang_q  # the state now: one step
-        return tandem_half_base(deflection, self.info.wheel_radius)[None]
+        self._patch_step += 1
 
     def _lateral_gains(self) -> None:
         # kinematic bicycle: ÿ = (v²/L) δ; δ = −k_y y − k_ψ ψ gives ω_n² = k_y v²/L and
@@ -524,8 +481,7 @@ class FullCarPlant:
         """``sensordata`` of the state now: MuJoCo's acceleration sensors (of the last
         step), the position and velocity sensors from the state."""
         if self._state_sensors is not None:
-            np.copyto(self.sensordata, self._raw_sensors)
-            self._state_sensors.fill(self.qpos, self.qvel, self.sensordata)
+            self._state_sensors.fill(self.qpos, self.qvel, self.sensordata, self._raw_sensors)
 
     # --- health checks -------------------------------------------------------------------
 

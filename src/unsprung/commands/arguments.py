@@ -77,8 +77,8 @@ def add_tyre_option(p: argparse.ArgumentParser) -> None:
         "--tyre",
         choices=TYRES,
         default=TYRES[0],
-        help="enveloping (default: a deformable tyre, the road averaged over its contact "
-        "patch) or rigid (a rigid 0.2 m wide disc); see docs/physics.md",
+        help="enveloping (default: a deformable tyre's effective road, MF-Swift's tandem "
+        "elliptical cam) or rigid (a rigid 0.2 m wide disc); see docs/physics.md",
     )
 
 

@@ -19,7 +19,10 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
 - peak resident memory of one run and of the default comparison (child processes; the
   comparison's main process and, separately, its largest worker);
 - ``ratio_compare_to_limit``: the default comparison's wall time over MuJoCo's own limit
-  for it, its car-steps at the bare plane step's cost shared over the cores.
+  for it, its car-steps at the bare plane step's cost shared over the cores;
+- ``ratio_sweep_to_limit`` and ``compile_s`` (:mod:`unsprung.study.bench.sweep`): a
+  200-run sweep, no recordings or figures, against the same limit; and what compiling the
+  per-step kernels adds to the first run after an install.
 
 ``scaling`` (``unsprung bench --scaling``, :mod:`unsprung.study.bench.scaling`) adds the
 throughput against cars per batch and worker processes, as a table and a figure.
@@ -246,13 +249,18 @@ print('WORKERS', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
 def run_bench(full: bool = True, out_dir: str = "results/bench", rounds: int = 5) -> dict:
     """Every figure and ratio of the module docstring (``full=False``: no comparison)."""
     res: dict = {"cpus": os.cpu_count()}
+    from unsprung.study.bench.sweep import compile_seconds, sweep_figures
+
     stages = [
         ("bare and closed-loop step costs", lambda: step_costs(rounds)),
         ("STFT update", stft_update),
         ("scipy peer", scipy_peer),
+        ("kernel compile time", compile_seconds),
         ("batch throughput" + (" and the default comparison" if full else ""),
          lambda: batch_and_memory(out_dir, full)),
     ]  # fmt: skip
+    if full:
+        stages.append(("200-run sweep", lambda: sweep_figures(res["plane_us"])))
     bar = Progress(len(stages), "stages")
     for label, stage in stages:
         res.update(stage())

@@ -1,0 +1,263 @@
+"""The plant's per-step work between MuJoCo's steps, compiled with numba.
+
+After every physics step the plant reads the car's position and velocity sensors from the
+state (:class:`unsprung.car.kinematics.StateSensors`), puts each wheel's ground patch on the
+secant of the wheel-centre surface over the coming step (:mod:`unsprung.car.contact`) and
+seats each tread on its patch (:meth:`unsprung.car.plant.FullCarPlant.update_patches`).
+Written as whole-array numpy this cost more than MuJoCo's own step (up to 8 plan-and-seat
+passes per step with the enveloping tyre, a few dozen numpy calls each); here it is one
+call per step for every car of a batch, looping over cars and corners.
+
+Why each car is its own loop: a car's numbers then do not depend on the batch around it
+(no reduction spans cars), and a car stops its plan-and-seat passes when its own treads
+stay put.
+
+Every quantity the physics depends on is an argument, never a module global: numba
+freezes globals into the compiled (and cached) code, and a changed constant in another
+module would not invalidate the cache. The operations follow the order of the numpy code
+they replace, term by term, so that the results are the same to rounding; where a sum
+has three or more terms, numpy's matrix products and reductions may add them in another
+order, so single bits can move (docs/performance.md states what that does to the KPIs).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numba.core.errors import NumbaError
+
+from unsprung.errors import KernelError
+
+#: What a kernel's first call raises when numba cannot compile it.
+NUMBA_ERRORS = (NumbaError,)
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+def compile_failure(exc: Exception) -> KernelError:
+    """The one-line error for a kernel numba could not compile (``exc`` its error)."""
+    first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    return KernelError(
+        f"numba {numba.__version__} could not compile unsprung's per-step kernels"
+        f" ({type(exc).__name__}: {first}); reinstall numba, or report it with this line"
+    )
+
+
+@_jit
+def fill_state_sensors(qpos, qvel, raw, out, chassis_z, cst):
+    """Position and velocity sensors of the state into ``out`` (n_sim, n_sensordata).
+
+    ``raw`` is MuJoCo's sensordata (its acceleration sensors are of the last step and are
+    kept); ``cst`` is :meth:`StateConstants.as_tuple`. ``chassis_z`` (n_sim, 3) receives
+    the chassis z axis in the world. Per car: the rotation R of the chassis quaternion;
+    ``[W | R]`` with W = R [ω]× (ω in the chassis frame, as MuJoCo's free joint has it);
+    body sites' and hubs' velocities ``v + W r + R e_z ḣ`` and wheel centres' positions
+    ``p + R r``, r the point's chassis-frame offset below its slide travel.
+    """
+    site_r, hub_r, q_susp, q_tyre, v_susp, a_body, a_hub, a_wheel, a_spos, a_tpos, a_svel = cst
+    n = qpos.shape[0]
+    wr = np.empty((3, 6))
+    for i in range(n):
+        for j in range(out.shape[1]):
+            out[i, j] = raw[i, j]
+        w, x, y, z = qpos[i, 3], qpos[i, 4], qpos[i, 5], qpos[i, 6]
+        # R from q qᵀ, each entry's terms in the order of the (16 × 9) matrix's rows
+        wr[0, 3] = ((w * w + x * x) - y * y) - z * z
+        wr[0, 4] = -2.0 * (w * z) + 2.0 * (x * y)
+        wr[0, 5] = 2.0 * (w * y) + 2.0 * (x * z)
+        wr[1, 3] = 2.0 * (w * z) + 2.0 * (x * y)
+        wr[1, 4] = ((w * w - x * x) + y * y) - z * z
+        wr[1, 5] = -2.0 * (w * x) + 2.0 * (y * z)
+        wr[2, 3] = -2.0 * (w * y) + 2.0 * (x * z)
+        wr[2, 4] = 2.0 * (w * x) + 2.0 * (y * z)
+        wr[2, 5] = ((w * w - x * x) - y * y) + z * z
+        ox, oy, oz = qvel[i, 3], qvel[i, 4], qvel[i, 5]
+        for r in range(3):  # W = R [ω]×: column j is R (ω × e_j)
+            wr[r, 0] = wr[r, 4] * oz - wr[r, 5] * oy
+            wr[r, 1] = -wr[r, 3] * oz + wr[r, 5] * ox
+            wr[r, 2] = wr[r, 3] * oy - wr[r, 4] * ox
+            chassis_z[i, r] = wr[r, 5]
+        for c in range(4):
+            s = qpos[i, q_susp[c]]
+            t = qpos[i, q_tyre[c]]
+            s_rate = qvel[i, v_susp[c]]
+            hz = s + hub_r[c, 2]
+            wz = (s + t) + hub_r[c, 2]
+            for r in range(3):
+                site = wr[r, 0] * site_r[c, 0] + wr[r, 1] * site_r[c, 1] + wr[r, 2] * site_r[c, 2]
+                out[i, a_body[c] + r] = site + qvel[i, r]
+                hub = wr[r, 0] * hub_r[c, 0] + wr[r, 1] * hub_r[c, 1] + wr[r, 2] * hz
+                out[i, a_hub[c] + r] = (hub + wr[r, 5] * s_rate) + qvel[i, r]
+                wheel = wr[r, 3] * hub_r[c, 0] + wr[r, 4] * hub_r[c, 1] + wr[r, 5] * wz
+                out[i, a_wheel[c] + r] = wheel + qpos[i, r]
+            out[i, a_spos[c]] = s
+            out[i, a_tpos[c]] = t
+            out[i, a_svel[c]] = s_rate
+
+
+@_jit
+def _surface(coef, g, x, y):
+    """The bilinear wheel-centre surface at (x, y) less the grid's offset, and the
+    cell's slope factor along y (less 1/dy): ``(h, c2 + c3·fx)``. ``g`` is a grid's row of
+    :class:`GridConstants` (x0, y0, 1/dx, 1/dy, dy, offset, u_max, v_max, cells per row)."""
+    u = min(max((x - g[0]) * g[2], 0.0), g[6])
+    v = min(max((y - g[1]) * g[3], 0.0), g[7])
+    ix = int(u)  # u ≥ 0: truncation is floor
+    iy = int(v)
+    cell = iy * int(g[8]) + ix
+    fx = u - ix
+    fy = v - iy
+    c0 = np.float64(coef[cell, 0])
+    c1 = np.float64(coef[cell, 1])
+    c2 = np.float64(coef[cell, 2])
+    c3 = np.float64(coef[cell, 3])
+    return c0 + c2 * fy + (c1 + c3 * fy) * fx, c2 + c3 * fx
+
+
+@_jit
+def patch_plane(coef, g, x, y, travel, half_base, probe_radius, min_secant):
+    """One ground patch: the plane on the secant of C over the coming step.
+
+    ``half_base`` < 0: C itself (a rigid tyre); else the enveloping tyre's tandem, C read
+    as the mean of ``C(x ± half_base)``. Returns the mocap position (3), the unnormalised
+    quaternion's first three entries (w, x, y: z is 0) and the unit normal (3), as nine
+    floats.
+    """
+    d = max(travel, min_secant)
+    ends = (x, x + d)
+    h = np.empty(2)
+    g_y = 0.0
+    if half_base < 0.0:
+        for e in range(2):
+            he, sy = _surface(coef, g, ends[e], y)
+            h[e] = he + g[5]
+            g_y += sy * (0.5 / g[4])
+    else:
+        for e in range(2):
+            ha, sa = _surface(coef, g, ends[e] + -half_base, y)
+            hb, sb = _surface(coef, g, ends[e] + half_base, y)
+            h[e] = 0.5 * ((ha + g[5]) + (hb + g[5]))
+            g_y += sa * (0.25 / g[4])
+            g_y += sb * (0.25 / g[4])
+    g_x = (h[1] - h[0]) / d
+    norm = math.sqrt((1.0 + g_x * g_x) + g_y * g_y)
+    inv = 1.0 / norm
+    return (
+        x + 0.5 * d,
+        y,
+        0.5 * (h[0] + h[1]) - probe_radius * norm,
+        norm + 1.0,
+        g_y,
+        -g_x,
+        -g_x * inv,
+        -g_y * inv,
+        inv,
+    )
+
+
+@_jit
+def patch_planes(coefs, grid, g_row, x, y, travel, half_base, probe_radius, min_secant, out):
+    """:func:`patch_plane` over flat arrays: point j on grid ``coefs[grid[j]]`` with the
+    constants ``g_row[j]``; ``out`` (n, 9) receives the nine floats of each."""
+    for j in range(x.shape[0]):
+        p = patch_plane(
+            coefs[grid[j]], g_row[j], x[j], y[j], travel[j], half_base[j],
+            probe_radius, min_secant,
+        )  # fmt: skip
+        for k in range(9):
+            out[j, k] = p[k]
+
+
+@_jit
+def _plan_car(i, qpos, sens, coefs, grid_of, g, plan_pos, plan_quat, plan_normal,
+              plan_offset, cst):  # fmt: skip
+    """Plan simulation i's patches: for each of the plan's steps and corners."""
+    a_wheel, a_hub, q_tyre, hang_q = cst[0], cst[1], cst[2], cst[3]
+    timestep, probe_radius, min_secant, tandem = cst[4], cst[5], cst[6], cst[7]
+    radius, cam_shift, q_ra1, q_ra2 = cst[8], cst[9], cst[10], cst[11]
+    coef = coefs[grid_of[i]]
+    for c in range(4):
+        x = sens[i, a_wheel[c]]
+        y = sens[i, a_wheel[c] + 1]
+        vx = sens[i, a_hub[c]]
+        half_base = -1.0
+        if tandem:  # l_s / 2 = CAM_SHIFT · a(ρ), from the deflection now (car.tyre)
+            rho = max(qpos[i, q_tyre[c]] - hang_q[c], 0.0) / radius
+            half_base = cam_shift * (radius * (q_ra2 * rho + q_ra1 * math.sqrt(rho)))
+        for k in range(plan_pos.shape[0]):
+            p = patch_plane(
+                coef, g[i], x + (k * timestep) * vx, y, timestep * vx, half_base,
+                probe_radius, min_secant,
+            )  # fmt: skip
+            plan_pos[k, i, c, 0] = p[0]
+            plan_pos[k, i, c, 1] = p[1]
+            plan_pos[k, i, c, 2] = p[2]
+            plan_quat[k, i, c, 0] = p[3]
+            plan_quat[k, i, c, 1] = p[4]
+            plan_quat[k, i, c, 2] = p[5]
+            plan_normal[k, i, c, 0] = p[6]
+            plan_normal[k, i, c, 1] = p[7]
+            plan_normal[k, i, c, 2] = p[8]
+            plan_offset[k, i, c] = (p[6] * p[0] + p[7] * p[1] + p[8] * p[2]) + probe_radius
+
+
+@_jit
+def _seat_car(i, k, qpos, qvel, sens, chassis_z, plan_normal, plan_offset, cst, seat_depth):
+    """Seat simulation i's treads on plan step k's patches; True if a tread moved.
+
+    See :meth:`unsprung.car.plant.FullCarPlant._seat_treads` for why and how.
+    """
+    a_wheel, a_hub, q_tyre, hang_q = cst[0], cst[1], cst[2], cst[3]
+    v_tyre, a_tpos = cst[12], cst[13]
+    moved = False
+    for c in range(4):
+        n0, n1, n2 = plan_normal[k, i, c, 0], plan_normal[k, i, c, 1], plan_normal[k, i, c, 2]
+        a = a_wheel[c]
+        gap = (n0 * sens[i, a] + n1 * sens[i, a + 1] + n2 * sens[i, a + 2]) - plan_offset[k, i, c]
+        if not (gap > 0.0 or gap < -seat_depth):
+            continue
+        moved = True
+        z0, z1, z2 = chassis_z[i, 0], chassis_z[i, 1], chassis_z[i, 2]
+        along = n0 * z0 + n1 * z1 + n2 * z2
+        q_now = qpos[i, q_tyre[c]]
+        q = max(q_now - (gap + seat_depth) / along, hang_q[c])
+        h = a_hub[c]
+        rate = 0.0
+        if q > hang_q[c]:
+            rate = -(n0 * sens[i, h] + n1 * sens[i, h + 1] + n2 * sens[i, h + 2]) / along
+        qpos[i, q_tyre[c]] = q
+        qvel[i, v_tyre[c]] = rate
+        sens[i, a_tpos[c]] = q
+        dq = q - q_now
+        sens[i, a] += dq * z0
+        sens[i, a + 1] += dq * z1
+        sens[i, a + 2] += dq * z2
+    return moved
+
+
+@_jit
+def update_patches(step, passes, qpos, qvel, sens, chassis_z, mocap_pos, mocap_quat, coefs,
+                   grid_of, g, plan_pos, plan_quat, plan_normal, plan_offset, cst,
+                   seat_depth):  # fmt: skip
+    """Every car's ground patches and treads for the coming step (plan step ``step``).
+
+    A plan of ``plan_pos.shape[0]`` steps is made when ``step`` is 0; with ``passes`` > 1
+    (the enveloping tyre, planned every step) a car whose treads were seated is planned
+    and seated again, up to ``passes`` times, until none of its treads moves.
+    """
+    for i in range(qpos.shape[0]):
+        for n in range(passes):
+            if step == 0 or n > 0:
+                _plan_car(i, qpos, sens, coefs, grid_of, g, plan_pos, plan_quat,
+                          plan_normal, plan_offset, cst)  # fmt: skip
+            for c in range(4):
+                for r in range(3):
+                    mocap_pos[i, c, r] = plan_pos[step, i, c, r]
+                for r in range(3):
+                    mocap_quat[i, c, r] = plan_quat[step, i, c, r]
+                mocap_quat[i, c, 3] = plan_quat[step, i, c, 3]
+            if not _seat_car(i, step, qpos, qvel, sens, chassis_z, plan_normal, plan_offset,
+                             cst, seat_depth):  # fmt: skip
+                break

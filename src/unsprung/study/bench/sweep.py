@@ -1,0 +1,131 @@
+"""The bench's sweep and compile-time figures.
+
+- ``ratio_sweep_to_limit``: a 200-run sweep (gerotek_fatigue at 60 km/h, 5 controllers ×
+  40 road seeds, batches of 20 cars; no recordings or figures) through the sweep engine
+  with one worker per core, its wall time against MuJoCo's own limit for it — its
+  car-steps at the bare plane step's cost, shared over the cores.
+- ``compile_s``: what numba's compilation of the plant's per-step kernels adds to the
+  first run after an install: a short run (the 10 m bump road at 60 km/h) in a fresh
+  interpreter with an empty kernel cache, less the same run in another with the cache it
+  left.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+#: The sweep the bench and ``scripts/bench_sweep.py`` run.
+SWEEP_ROAD = "gerotek_fatigue"
+SWEEP_SPEED_KMH = 60.0
+SWEEP_CONTROLLERS = ("passive", "sh", "uns", "frs", "stft")
+#: The road of the compile-time run: short, so the run itself is a small part of the figure.
+COMPILE_ROAD = "qc_bump"
+
+
+def bench_sweep_spec(runs: int = 200) -> dict:
+    """The bench's sweep as a sweep file's table: ``runs`` ÷ 5 seeds × the 5 laws."""
+    seeds = list(range(1, runs // len(SWEEP_CONTROLLERS) + 1))
+    return {
+        "sweep": {"name": "bench", "batch_size": 20},
+        "base": {"road": SWEEP_ROAD, "speed_kmh": SWEEP_SPEED_KMH},
+        "axes": {"controller": list(SWEEP_CONTROLLERS), "seed": seeds},
+    }
+
+
+def warm_roads(sweep) -> None:
+    """Build every road of ``sweep`` and its tyre surface into the cache, so that no timed
+    run pays for a grid the others read from the cache."""
+    from unsprung.car.plant import surface_grid
+    from unsprung.car.vehicle import build_car
+    from unsprung.road.variant import RoadVariant
+
+    _, info = build_car()
+    for seed in sorted({r["seed"] for r in sweep.runs}):
+        surface_grid(RoadVariant(SWEEP_ROAD, seed).load(), info.wheel_radius)
+
+
+def car_steps(sweep) -> int:
+    """Physics steps of every car of ``sweep``, as the plant places and stops them."""
+    from unsprung.car.config import SimConfig
+    from unsprung.car.plant import FullCarPlant
+    from unsprung.car.vehicle import build_car
+    from unsprung.road.variant import RoadVariant
+
+    cfg = SimConfig()
+    model, info = build_car()
+    per_seed = {}
+    for run in sweep.runs:
+        seed = run["seed"]
+        if seed not in per_seed:
+            road = RoadVariant(SWEEP_ROAD, seed).load()
+            plant = FullCarPlant(model, info, [road], [SWEEP_SPEED_KMH / 3.6], cfg)
+            per_seed[seed] = int(plant.n_control[0]) * cfg.control_every
+    return sum(per_seed[r["seed"]] for r in sweep.runs)
+
+
+def sweep_figures(plane_us: float, runs: int = 200) -> dict:
+    """The sweep's wall time, car-steps and ratio to MuJoCo's limit (``plane_us``, µs)."""
+    from unsprung.study.sweep.run import run_sweep
+    from unsprung.study.sweep.spec import parse_sweep
+
+    sweep = parse_sweep(bench_sweep_spec(runs), Path("bench.toml"))
+    warm_roads(sweep)
+    steps = car_steps(sweep)
+    cores = os.cpu_count() or 1
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        result = run_sweep(sweep, Path(tmp), workers=cores, progress=False)
+        wall = time.perf_counter() - t0
+    if result.ran != len(sweep.runs) or result.lost:
+        raise RuntimeError(f"the bench's sweep lost runs: {result.lost}")
+    limit = steps * plane_us * 1e-6 / cores
+    return {
+        "sweep_runs": len(sweep.runs),
+        "sweep_car_steps": steps,
+        "sweep_wall_s": wall,
+        "sweep_limit_s": limit,
+        "ratio_sweep_to_limit": wall / limit,
+    }
+
+
+_FIRST_RUN = """
+import time
+from unsprung.car.simulate import simulate
+from unsprung.road import load_road
+road = load_road({road!r})
+t = time.perf_counter()
+simulate(road, {speed!r}, "passive")
+print(time.perf_counter() - t)
+"""
+
+
+def compile_seconds() -> dict:
+    """``compile_s``: a short run with an empty kernel cache less one with a warm cache.
+
+    Both in fresh interpreters, the cache a temporary ``NUMBA_CACHE_DIR``; the road is
+    built into the road cache first so neither pays for it.
+    """
+    from unsprung.car.plant import surface_grid
+    from unsprung.car.vehicle import build_car
+    from unsprung.road import load_road
+
+    _, info = build_car()
+    surface_grid(load_road(COMPILE_ROAD), info.wheel_radius)
+    code = _FIRST_RUN.format(road=COMPILE_ROAD, speed=SWEEP_SPEED_KMH)
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        cold, warm = (
+            float(
+                subprocess.run(
+                    [sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                    check=True,
+                ).stdout.split()[-1]
+            )
+            for _ in range(2)
+        )  # fmt: skip
+    return {"first_run_cold_s": cold, "first_run_warm_s": warm, "compile_s": cold - warm}
