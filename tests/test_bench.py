@@ -34,14 +34,18 @@ def test_quick_benchmark_has_every_figure():
 
 
 def test_worker_processes_give_the_in_process_kpis(tmp_path):
-    road = tmp_path / "r.toml"
-    road.write_text('name = "r"\ndescription = "r"\nlength_m = 16.0\nwidth_m = 4.0\nseed = 3\n'
-                    "lead_in_m = 8.0\ntaper_m = 1.0\nrun_out_m = 6.0\n[surface.iso8608]\n"
-                    'class = "D"\n')  # fmt: skip
+    # two short roads (16 m scored; "flat" is 150 m, most of the test's time before)
+    roads = []
+    for name, seed, iso in (("r", 3, "D"), ("s", 4, "C")):
+        road = tmp_path / f"{name}.toml"
+        road.write_text(f'name = "{name}"\ndescription = "{name}"\nlength_m = 16.0\n'
+                        f"width_m = 4.0\nseed = {seed}\nlead_in_m = 8.0\ntaper_m = 1.0\n"
+                        f'run_out_m = 6.0\n[surface.iso8608]\nclass = "{iso}"\n')  # fmt: skip
+        roads.append(str(road))
     tables = []
     for jobs in (1, 2):
         out = tmp_path / f"j{jobs}"
-        run_compare(CompareSettings(roads=[str(road), "flat"], speeds=[36.0, 72.0],
+        run_compare(CompareSettings(roads=roads, speeds=[36.0, 72.0],
                                     controllers=["passive", "stft"], out=out, rrd=False,
                                     jobs=jobs))  # fmt: skip
         rows = list(csv.DictReader((out / "kpis.csv").open()))

@@ -74,8 +74,17 @@ def test_sensed_velocities_are_the_rigid_body_kinematics(potholes):
 
 
 @pytest.fixture(scope="module")
-def semi_active_runs(potholes):
-    return dict(zip(SEMI_ACTIVE, simulate_batch(potholes, 10.0, SEMI_ACTIVE), strict=True))
+def pothole_stretch(potholes):
+    """36 m of the potholes road from 25 m: single-track potholes at 30, 50 and 60 m and
+    one across both tracks at 40 m, every wheel dropping into one (a quarter of the road's
+    length, so a quarter of the steps)."""
+    return potholes.window(25.0, 36.0)
+
+
+@pytest.fixture(scope="module")
+def semi_active_runs(pothole_stretch):
+    runs = simulate_batch(pothole_stretch, 10.0, SEMI_ACTIVE)
+    return dict(zip(SEMI_ACTIVE, runs, strict=True))
 
 
 def test_there_are_semi_active_laws_to_check():
@@ -97,8 +106,8 @@ def test_semi_active_forces_dissipate_in_the_trace(semi_active_runs, name):
 
 
 @pytest.fixture(scope="module")
-def passive_run(potholes):
-    return simulate(potholes, 10.0, "passive")
+def passive_run(pothole_stretch):
+    return simulate(pothole_stretch, 10.0, "passive")
 
 
 def test_tyre_loads_balance_the_car_by_newtons_second_law(passive_run):

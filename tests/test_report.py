@@ -168,3 +168,34 @@ def test_the_report_names_the_software_it_was_made_with():
     )
     assert "Made with unsprung 0.1.0, mujoco 4.2.0, numpy 2.4.6, python 3.11.7." in text
     assert "Made with" not in _summary(rows)  # none known, none named
+
+
+def test_time_histories_are_drawn_from_each_columns_least_and_greatest_value():
+    import numpy as np
+
+    # the signals figure draws PLOT_COLUMNS columns: two points a column, its least and
+    # greatest sample in the order they came, keep every peak a line through all samples
+    # draws (a plain every-tenth-sample decimation drops a one-sample spike nine times in ten)
+    from unsprung.study.report.signals import pixel_columns
+
+    rng = np.random.default_rng(4)
+    n, columns = 57_601, 700  # 10 km/h over 160 m at 1 kHz
+    t = np.arange(n) * 1e-3
+    y = rng.normal(size=n)
+    y[31_337] = 25.0  # a one-sample spike
+    y[40_001] = -30.0
+    t_out, out = pixel_columns(t, {"y": y}, columns)
+    got = out["y"]
+    assert got.size == t_out.size <= 2 * columns
+    assert got.max() == 25.0 and got.min() == -30.0
+    assert np.all(np.diff(t_out) >= 0)
+    per = -(-n // columns)
+    for k in range(0, t_out.size // 2, 37):  # each column's pair, written out
+        run = y[k * per : (k + 1) * per]
+        lo, hi = int(np.argmin(run)), int(np.argmax(run))
+        want = (run[lo], run[hi]) if lo <= hi else (run[hi], run[lo])
+        assert tuple(got[2 * k : 2 * k + 2]) == want
+        assert t_out[2 * k] == t[k * per] and t_out[2 * k + 1] == t[min((k + 1) * per, n) - 1]
+    # short signals pass through as they are
+    t_short, short = pixel_columns(t[:1000], {"y": y[:1000]}, columns)
+    np.testing.assert_array_equal(short["y"], y[:1000])

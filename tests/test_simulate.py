@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from unsprung.car.plant import surface_grid
-from unsprung.car.simulate import SimConfig, simulate, simulate_batch
+from unsprung.car.simulate import Case, SimConfig, simulate, simulate_batch, simulate_cases
 from unsprung.car.tyre import tandem_half_base
 from unsprung.cli import main
 from unsprung.control.controllers import Controller
@@ -23,12 +23,13 @@ GEROTEK = [
 
 @pytest.fixture(scope="module")
 def gerotek_runs():
-    out = {}
-    for name in GEROTEK:
-        road = load_road(name)
-        for speed in (10.0, 60.0):
-            out[name, speed] = simulate_batch(road, speed, ["passive", "uns"])
-    return out
+    # one batch of the 16 runs (a run does not depend on its batch: test_determinism.py),
+    # so the per-step work outside MuJoCo is paid once, not once per road and speed
+    keys = [(name, speed) for name in GEROTEK for speed in (10.0, 60.0)]
+    roads = {name: load_road(name) for name in GEROTEK}
+    cases = [Case(roads[n], v, c) for n, v in keys for c in ("passive", "uns")]
+    runs = simulate_cases(cases)
+    return {key: runs[2 * i : 2 * i + 2] for i, key in enumerate(keys)}
 
 
 @pytest.mark.parametrize("name", GEROTEK)

@@ -123,17 +123,16 @@ def test_a_cleat_is_swallowed_as_the_tandem_gives():
 
 def _brute_force_cam(road, j0, i0):
     """The single cam's lowest point at grid node (j0, i0), written out: per row within the
-    tyre's width the highest reach of the contour over the road, then the rows' mean."""
+    tyre's width the highest reach of the contour over the road (every node within the
+    cam's half-length, its drop below the cam's bottom subtracted), then the rows' mean."""
     nb = int(np.floor(A_E / DX))
+    offsets = np.arange(-nb, nb + 1)
+    inside = (j0 + offsets >= 0) & (j0 + offsets < road.x.size)
+    rise = _rise(offsets[inside] * DX)
     rows = []
     for i in range(i0 - HALF_WIDTH_ROWS, i0 + HALF_WIDTH_ROWS + 1):
         ii = min(max(i, 0), road.y.size - 1)
-        best = -np.inf
-        for b in range(-nb, nb + 1):
-            jj = j0 + b
-            if 0 <= jj < road.x.size:
-                best = max(best, road.z[ii, jj] - float(_rise(b * DX)))
-        rows.append(best)
+        rows.append(float(np.max(road.z[ii, j0 + offsets[inside]] - rise)))
     return float(np.mean(rows))
 
 

@@ -1,5 +1,7 @@
 """The tangent-patch tyre contact against full-radius wheels on the raw road."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -8,34 +10,41 @@ from unsprung.car.simulate import SimConfig, simulate_batch
 from unsprung.road import load_road
 
 
+REFERENCE = Path(__file__).parent / "data" / "full_radius_potholes.npz"
+
+
 @pytest.fixture(scope="module")
 def pothole_runs():
     # 16 m of gerotek_potholes holding the pothole across both tracks (40 m) and a right
     # track one (50 m), at 10 km/h. The reference — spheres of the wheel radius on the raw
-    # road heightfield — runs at a 0.25 ms step: at 1 ms it is not converged (it differs
-    # from itself at 0.25 ms by 1.1–1.8 mm RMS, sinking 0.5–0.8 mm deeper on average), so
-    # it could not referee a 1 mm bound. Our car runs at its default 1 ms.
-    road = load_road("gerotek_potholes").window(36.0, 16.0)
+    # road heightfield, MuJoCo's own collision — runs at a 0.25 ms step (at 1 ms it is not
+    # converged, so it could not referee a 1 mm bound) and costs about 160 s, so it is read
+    # from tests/data, written by scripts/make_contact_reference.py (its docstring: when to
+    # write it again). Our car runs here, at its default 1 ms.
+    with np.load(REFERENCE) as ref:  # the run's settings are the reference's own
+        full = {k: ref[k].astype(float) for k in ("x", "wheel_z", "window", "speed_kmh")}
+        settle_s = float(ref["settle_s"])
+    road = load_road("gerotek_potholes").window(*full["window"])
     # the sphere tyre: the same rigid sphere as the reference wheels
-    sphere = SimConfig(settle_s=1.0, tyre="sphere")
-    (tangent,) = simulate_batch(road, 10.0, ["passive"], config=sphere)
-    fine = SimConfig(settle_s=1.0, timestep=2.5e-4, driver_every=40, check_every=400)
-    (full,) = simulate_batch(road, 10.0, ["passive"], config=fine, contact="full-radius")
+    sphere = SimConfig(settle_s=settle_s, tyre="sphere")
+    (tangent,) = simulate_batch(road, float(full["speed_kmh"]), ["passive"], config=sphere)
     return road, tangent, full
 
 
 def test_wheel_centres_follow_full_radius_wheels_within_1mm_rms(pothole_runs):
     road, tangent, full = pothole_runs
-    assert tangent.ok and full.ok
+    assert tangent.ok
     sl = tangent.trace.scored
     x_t = tangent.trace.pos[sl, 0]
+    assert full["x"][0] < x_t[0] and x_t[-1] < full["x"][-1]  # the reference spans the run
     # the two cars run at the same speed to within the driver's error; compare at equal x
+    # (the reference every 2.8 mm of travel: its linear interpolation is good to 3 µm)
     for i in range(4):
-        ref = np.interp(x_t, full.trace.pos[:, 0], full.trace.wheel_z[:, i])
+        ref = np.interp(x_t, full["x"], full["wheel_z"][:, i])
         err = tangent.trace.wheel_z[sl, i] - ref
         rms = np.sqrt(np.mean(err**2))
-        # the potholes move the wheel centres by up to 80 mm; 1 mm RMS is held (the README quotes
-        # the 0.9 mm measured)
+        # the potholes move the wheel centres by up to 130 mm; 1 mm RMS is held (measured
+        # 0.41–0.49 mm, as the README quotes)
         assert rms < 1e-3, (i, rms, np.max(np.abs(err)))
         assert np.ptp(ref) > 0.03  # the window did excite this wheel
 

@@ -143,8 +143,8 @@ def _write_tables(
     write_text(out / "summary.md", summary)
     means = seed_means(rows, ROW_KEYS)
     write_figures(means, out, changed, overview)
-    # after the figures, which it embeds
-    write_text(out / "report.html", to_html(summary, out, "unsprung: full-car comparison"))
+    if overview:  # the report once, after the last batch's figures, which it embeds
+        write_text(out / "report.html", to_html(summary, out, "unsprung: full-car comparison"))
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,9 @@
 ``fig_<road>_<speed>_signals.png`` shows — small enough to travel back from a worker with
 the KPI rows:
 
-- over the scored section, at 100 Hz: the CoG vertical acceleration, raw and Wv-weighted
+- over the scored section, at the resolution the figure draws them with
+  (:data:`PLOT_COLUMNS` columns, :func:`pixel_columns`: each column's least and greatest
+  value, so the peaks are kept): the CoG vertical acceleration, raw and Wv-weighted
   (m/s²), and the body's pitch and roll rates (deg/s);
 - the one-sided PSDs (Welch, 2 s Hann windows, 0.5 Hz bins — one window of the whole
   section if it is shorter —, up to 50 Hz) of the CoG
@@ -16,8 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-#: Rate of the time histories the report draws, Hz.
-PLOT_RATE_HZ = 100.0
+#: Columns of the time histories the report draws: about the pixels of a panel of the
+#: signals figure (12 in at 150 dpi, two panels across).
+PLOT_COLUMNS = 700
 #: Welch window, s (0.5 Hz resolution), and the highest frequency kept, Hz.
 PSD_WINDOW_S = 2.0
 PSD_MAX_HZ = 50.0
@@ -38,7 +41,6 @@ def run_signals(run) -> dict | None:
     if a_z.size < 256:  # too short for a spectrum
         return None
     a_wv = apply_weighting(a_z, fs, "wv")
-    step = max(1, round(fs / PLOT_RATE_HZ))
     t = tr.t[sl] - tr.t[sl][0]
     rates = {
         name: np.degrees(np.gradient(np.unwrap(angle[sl]), tr.dt))
@@ -48,13 +50,47 @@ def run_signals(run) -> dict | None:
     f, psd_body = welch(a_z, fs, nperseg=nper)
     _, psd_hub = welch(tr.zu_ddot[sl], fs, nperseg=nper, axis=0)
     keep = f <= PSD_MAX_HZ
-    # copies, not views: a view of the trace would keep the whole trace alive
+    # new arrays, not views: a view of the trace would keep the whole trace alive
+    t_cols, drawn = pixel_columns(t, {"a_z": a_z, "a_wv": a_wv, **rates}, PLOT_COLUMNS)
     return {
-        "t": t[::step].copy(),
-        "a_z": a_z[::step].copy(),
-        "a_wv": a_wv[::step].copy(),
-        **{k: v[::step].copy() for k, v in rates.items()},
+        "t": t_cols,
+        **drawn,
         "f": f[keep],
         "psd_body": psd_body[keep],
         "psd_hub": psd_hub[keep].mean(axis=1),
     }
+
+
+def pixel_columns(t: np.ndarray, signals: dict, columns: int) -> tuple[np.ndarray, dict]:
+    """Signals sampled at ``t`` as a plot of ``columns`` columns draws them.
+
+    The samples are split into ``columns`` runs of equal length (or fewer, the last run
+    shorter); each run gives two points, at its first and last time: its least and its
+    greatest value, in the order they came. A line through them draws what a line through
+    every sample draws at that resolution, peaks included, from 2 points a column.
+
+    Returns
+    -------
+    t : ndarray
+        The points' times, s (2 a column).
+    signals : dict
+        Each signal's values at them (new arrays); the input itself if it has no more
+        than 2 samples a column.
+    """
+    n = t.size
+    per = -(-n // max(1, columns))
+    if per <= 2:
+        return t.copy(), {k: np.array(v) for k, v in signals.items()}
+    m = -(-n // per)
+    start = np.arange(m) * per
+    end = np.minimum(start + per, n) - 1
+    t_out = np.stack((t[start], t[end]), axis=1).ravel()
+    out = {}
+    for name, y in signals.items():
+        padded = np.concatenate((y, np.full(m * per - n, y[-1])))  # the last run: its end
+        runs = padded.reshape(m, per)
+        lo, hi = runs.argmin(axis=1), runs.argmax(axis=1)
+        first = np.where(lo <= hi, runs.min(axis=1), runs.max(axis=1))
+        second = np.where(lo <= hi, runs.max(axis=1), runs.min(axis=1))
+        out[name] = np.stack((first, second), axis=1).ravel()
+    return t_out, out
