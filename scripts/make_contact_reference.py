@@ -7,7 +7,8 @@ at 50 m) on spheres of the wheel radius against the raw road heightfield (``cont
 it differs from itself at 0.25 ms by 1.1–1.8 mm RMS, so it could not referee a 1 mm bound.
 It costs about 160 s, which is why the suite reads it from this file. The file holds the
 chassis x (m) and the four wheel centres' z (m) every 1 ms (every fourth step), float32,
-the window, speed and settling time the test drives its own car with, and what made it. Regenerate it when the car, the road or MuJoCo changes::
+the window, speed and settling time the test drives its own car with, and what made it.
+Regenerate it when the car, the road or MuJoCo changes::
 
     python scripts/make_contact_reference.py
 """

@@ -9,7 +9,6 @@ from unsprung.car.contact import SurfaceGrid, patch_normal, write_patches
 from unsprung.car.simulate import SimConfig, simulate_batch
 from unsprung.road import load_road
 
-
 REFERENCE = Path(__file__).parent / "data" / "full_radius_potholes.npz"
 
 
