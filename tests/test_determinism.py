@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 from unsprung.car.simulate import Case, SimConfig, simulate, simulate_batch, simulate_cases
+from unsprung.road import load_road
 
 ROAD, SPEED = "gerotek_potholes", 60.0
 CODE = f"""
@@ -32,9 +33,12 @@ def test_identical_across_processes():
 def test_identical_across_thread_counts_and_batch_compositions():
     one = simulate_batch(ROAD, SPEED, ["passive", "stft", "frs"], config=SimConfig(nthread=1))
     two = simulate_batch(ROAD, SPEED, ["passive", "stft", "frs"], config=SimConfig(nthread=2))
+    # beside them a car on another road at another speed that outlives them (21 s of
+    # driving against their 10 s), so the batch goes on stepping a subset after they stop
+    other = load_road("gerotek_fatigue").window(20.0, 40.0)
     mixed = simulate_cases(
         [
-            Case("gerotek_fatigue", 10.0, "uns"),
+            Case(other, 10.0, "uns"),
             Case(ROAD, SPEED, "frs"),
             Case(ROAD, SPEED, "stft"),
             Case("flat", 30.0, "stft"),

@@ -15,7 +15,8 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
 - the STFT estimator's update cost per corner;
 - the scipy peer: the linear 7-DOF full car (:mod:`unsprung.car.linear`) under UNS
   integrated by ``solve_ivp`` on the same corner road inputs, its cost per simulated second
-  and its VDV_v beside MuJoCo's on a small-amplitude road (ISO 8608 class A at 60 km/h);
+  and its VDV_v beside MuJoCo's on a small-amplitude road (60 m of ISO 8608 class A at
+  60 km/h);
 - peak resident memory of one run and of the default comparison (child processes; the
   comparison's main process and, separately, its largest worker);
 - ``ratio_compare_to_limit``: the default comparison's wall time over MuJoCo's own limit
@@ -43,6 +44,9 @@ from unsprung.study.progress import Progress
 
 ROAD = "gerotek_fatigue"
 SPEED_KMH = 60.0
+#: The scipy peer's stretch of the class A road (start, length, m): 5.6 s at 60 km/h with
+#: its flat lead-in and run-out, enough for VDV and the cost per simulated second.
+PEER_WINDOW_M = (20.0, 60.0)
 
 
 def _median_time(fn, repeats: int) -> float:
@@ -152,7 +156,7 @@ def scipy_peer() -> dict:
     from unsprung.metrics import kpi
     from unsprung.road import load_road
 
-    road = load_road("iso8608_a")
+    road = load_road("iso8608_a").window(*PEER_WINDOW_M)
     run = simulate(road, SPEED_KMH, "uns")
     tr, info = run.trace, run.info
     model, _ = build_car()

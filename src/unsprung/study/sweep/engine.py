@@ -18,6 +18,8 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+import signal
+import threading
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
@@ -76,17 +78,42 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
     n = max(1, workers or os.cpu_count() or 1)
     for key, value in WORKER_ENV.items():
         os.environ.setdefault(key, value)
-    with (
-        LocalCluster(
+    # a Ctrl-C while the cluster starts would leave it half-built, and distributed's own exit
+    # hook then fails on it with a traceback; so SIGINT waits until the cluster is up and is
+    # delivered inside the with, which closes it (the worker processes, started meanwhile,
+    # inherit the mask: the main process stops them)
+    mask = _block_sigint()
+    try:
+        local = LocalCluster(
             n_workers=n,
             threads_per_worker=1,
             processes=True,
             dashboard_address=":0",  # any free port: no clash with another cluster
             silence_logs=logging.CRITICAL,  # task errors come back through the futures
-        ) as local,
-        Client(local) as client,
-    ):
+        )
+    except BaseException:
+        _restore_mask(mask)
+        raise
+    with local, Client(local) as client:
+        _restore_mask(mask)
         yield client
+
+
+def _block_sigint():
+    """Block SIGINT in this thread (the main thread, where Python handles it); the old mask,
+    or None where signal masks are not available."""
+    if not hasattr(signal, "pthread_sigmask"):
+        return None
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+
+
+def _restore_mask(mask) -> None:
+    """Restore the signal mask :func:`_block_sigint` returned (a pending SIGINT is then
+    delivered: KeyboardInterrupt at this point)."""
+    if mask is not None:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
 
 
 def run_tasks(
