@@ -23,8 +23,6 @@ the normal ``N = (−g_x, −g_y, 1)`` (MuJoCo normalises mocap quaternions wher
 from __future__ import annotations
 
 import numpy as np
-from numba.typed import List
-
 from unsprung.car import kernels
 
 #: Shortest travel the secant is taken over, m (below it, the tangent to 1e-4 m).
@@ -104,16 +102,16 @@ class MultiSurfaceGrid:
 
     ``sim_grid[i]`` is the grid of simulation i. The grids' coefficients stay where they
     are (mapped from the cache, shared between processes), gathered in :attr:`coefs` (a
-    numba typed list, read-only views); :attr:`grid_of` (n_sim,) indexes it per simulation
-    and :attr:`constants` (n_sim, 9) holds each simulation's :meth:`SurfaceGrid.constants`.
+    tuple of read-only views: numba indexes a tuple of arrays of one type at run time,
+    where a typed list would have its own methods compiled in every process);
+    :attr:`grid_of` (n_sim,) indexes it per simulation and :attr:`constants` (n_sim, 9)
+    holds each simulation's :meth:`SurfaceGrid.constants`.
     """
 
     def __init__(self, grids: list[SurfaceGrid], sim_grid):
         self.grids = list(grids)
         self.grid_of = np.asarray(sim_grid, dtype=np.intp)
-        self.coefs = List()
-        for grid in self.grids:
-            self.coefs.append(_read_only(grid.coef))
+        self.coefs = tuple(_read_only(grid.coef) for grid in self.grids)
         self.constants = np.array([self.grids[j].constants() for j in self.grid_of])
 
 
