@@ -198,7 +198,7 @@ def test_package_docstring_lists_every_module(package):
 
 #: What the command line may not import before it has work to do: each costs 0.2–1 s, and
 #: ``--version``, ``--help`` and a misspelt name are answered before any of them is needed.
-HEAVY_MODULES = ("scipy", "mujoco", "matplotlib", "dask", "rerun", "trimesh", "pycrg")
+HEAVY_MODULES = ("scipy", "mujoco", "matplotlib", "dask", "rerun", "trimesh", "pycrg", "numba")
 
 _IMPORTS_PROBE = """
 import sys

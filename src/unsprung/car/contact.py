@@ -23,6 +23,7 @@ the normal ``N = (−g_x, −g_y, 1)`` (MuJoCo normalises mocap quaternions wher
 from __future__ import annotations
 
 import numpy as np
+
 from unsprung.car import kernels
 
 #: Shortest travel the secant is taken over, m (below it, the tangent to 1e-4 m).
