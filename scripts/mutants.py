@@ -861,6 +861,22 @@ MUTANTS: list[Mutant] = [
         (TYRE_ENVELOPE,),
     ),
     Mutant(
+        "law-names-case-sensitive",
+        "a law typed in capitals, as the tables print it, is refused",
+        REGISTRY,
+        "    if name.lower() in folded:\n",
+        "    if False:\n",
+        (CONTROL,),
+    ),
+    Mutant(
+        "law-name-no-suggestion",
+        "a misspelt law gets the list of names but no suggestion of the nearest",
+        REGISTRY,
+        'hint = f" (did you mean {folded[close[0]]!r}?)" if close else ""',
+        'hint = ""',
+        (CONTROL,),
+    ),
+    Mutant(
         "plot-columns-endpoints",
         "the time histories keep each column's first and last sample, not its extremes",
         "src/unsprung/study/report/signals.py",

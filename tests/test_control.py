@@ -51,6 +51,32 @@ def test_unknown_controller_lists_the_names():
         assert name in str(info.value)
 
 
+def test_controller_names_are_taken_in_any_case_and_a_typo_gets_a_suggestion():
+    # the tables print "UNS" and "FRS-QC": typed back, they are the laws of those names, and
+    # the controller built carries the registered name (the tables' rows key on it)
+    from unsprung.control.registry import canonical_law_name
+
+    assert canonical_law_name("UNS") == "uns"
+    assert canonical_law_name("Frs-QC") == "frs-qc"
+    assert build_controller("SH", [IWM]).name == "sh"
+    assert get_law("STFT") is get_law("stft")
+    with pytest.raises(InputError, match=r"'unz' \(did you mean 'uns'\?\)"):
+        canonical_law_name("unz")
+    with pytest.raises(InputError) as info:  # nothing near: no suggestion, the whole list
+        canonical_law_name("qqqqqqqq")
+    assert "did you mean" not in str(info.value) and "passive" in str(info.value)
+
+
+def test_the_command_line_takes_a_law_in_capitals(capsys):
+    from unsprung.cli import main
+
+    # UNS is accepted (the road, checked next, is what is refused), unz is not
+    assert main(["run", "--controller", "UNS", "--road", "no_such_road", "--speed", "10"]) == 2
+    assert "no_such_road" in capsys.readouterr().err
+    assert main(["run", "--controller", "unz", "--road", "flat", "--speed", "10"]) == 2
+    assert "did you mean 'uns'" in capsys.readouterr().err
+
+
 def test_unknown_parameter_is_named():
     with pytest.raises(InputError, match="'beta'"):
         build_controller("hybrid", [IWM], beta=0.3)

@@ -93,10 +93,10 @@ def run_crossovers(args: argparse.Namespace) -> int:
 
 
 def run_frf(args: argparse.Namespace) -> int:
-    from unsprung.control.registry import get_law
+    from unsprung.control.registry import canonical_law_name
     from unsprung.quarter.responses import RESPONSES, analytic_response, default_grid, rig_responses
 
-    get_law(args.controller)
+    args.controller = canonical_law_name(args.controller)
     qc = _quarter_car(args)
     try:
         if args.source == "analytic":

@@ -49,11 +49,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from unsprung.control.registry import get_law
+    from unsprung.control.registry import canonical_law_name
     from unsprung.road.names import resolve_road
 
     # the names first, with light imports: a typo is answered at once
-    get_law(args.controller)
+    args.controller = canonical_law_name(args.controller)
     resolve_road(args.road)
 
     from unsprung.car.simulate import simulate

@@ -302,12 +302,32 @@ def law_names() -> list[str]:
     return list(LAWS)
 
 
+def canonical_law_name(name: str) -> str:
+    """The registered name ``name`` means, whatever its case (``UNS`` is ``uns``, as the
+    tables print it).
+
+    Raises
+    ------
+    InputError
+        For a name no law has in any case, with the closest registered name if one is
+        near (``unz``: did you mean ``uns``?) and the list of all.
+    """
+    if name in LAWS:
+        return name
+    folded = {k.lower(): k for k in LAWS}
+    if name.lower() in folded:
+        return folded[name.lower()]
+    import difflib
+
+    close = difflib.get_close_matches(name.lower(), list(folded), n=1, cutoff=0.6)
+    hint = f" (did you mean {folded[close[0]]!r}?)" if close else ""
+    raise InputError(f"unknown controller {name!r}{hint}; choose one of: {', '.join(LAWS)}")
+
+
 def get_law(name: str) -> LawSpec:
-    """The :class:`LawSpec` of ``name``; an unknown name is an :class:`InputError` listing all."""
-    try:
-        return LAWS[name]
-    except KeyError:
-        raise InputError(f"unknown controller {name!r}; choose one of: {', '.join(LAWS)}") from None
+    """The :class:`LawSpec` of ``name`` (any case); an unknown name is an :class:`InputError`
+    (:func:`canonical_law_name`)."""
+    return LAWS[canonical_law_name(name)]
 
 
 def build_controller(name: str, corners: Sequence[QuarterCar], **overrides) -> c.Controller:
@@ -318,6 +338,7 @@ def build_controller(name: str, corners: Sequence[QuarterCar], **overrides) -> c
     InputError
         Unknown controller or parameter name.
     """
+    name = canonical_law_name(name)
     spec = get_law(name)
     unknown = set(overrides) - set(spec.params)
     if unknown:
