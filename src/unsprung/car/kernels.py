@@ -4,9 +4,10 @@ After every physics step the plant reads the car's position and velocity sensors
 state (:class:`unsprung.car.kinematics.StateSensors`), puts each wheel's ground patch on the
 secant of the wheel-centre surface over the coming step (:mod:`unsprung.car.contact`) and
 seats each tread on its patch (:meth:`unsprung.car.plant.FullCarPlant.update_patches`).
-Written as whole-array numpy this cost more than MuJoCo's own step (up to 8 plan-and-seat
-passes per step with the enveloping tyre, a few dozen numpy calls each); here it is one
-call per step for every car of a batch, looping over cars and corners.
+As whole-array numpy this costs more than MuJoCo's own step (up to 8 plan-and-seat passes
+per step with the enveloping tyre, a few dozen numpy calls each, a few microseconds each
+whatever the array size); here it is one call per step for every car of a batch, looping
+over cars and corners.
 
 Why each car is its own loop: a car's numbers then do not depend on the batch around it
 (no reduction spans cars), and a car stops its plan-and-seat passes when its own treads
@@ -14,10 +15,11 @@ stay put.
 
 Every quantity the physics depends on is an argument, never a module global: numba
 freezes globals into the compiled (and cached) code, and a changed constant in another
-module would not invalidate the cache. The operations follow the order of the numpy code
-they replace, term by term, so that the results are the same to rounding; where a sum
-has three or more terms, numpy's matrix products and reductions may add them in another
-order, so single bits can move (docs/performance.md states what that does to the KPIs).
+module would not invalidate the cache. Sums are written out term by term, in a fixed
+order, so a car's bits are the same in every batch and process (docs/performance.md gives
+how far they are from a whole-array numpy form, whose matrix products add in another order).
+The batch's surface grids come as a tuple of arrays: each number of distinct roads in a
+batch is a signature of its own, compiled once and then cached like the rest.
 """
 
 from __future__ import annotations
