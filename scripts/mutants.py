@@ -877,6 +877,22 @@ MUTANTS: list[Mutant] = [
         (CONTROL,),
     ),
     Mutant(
+        "sweep-vehicle-error-unnamed",
+        "a vehicle parameter the car refuses is reported as the vehicle, not where it is set",
+        "src/unsprung/study/sweep/spec.py",
+        "                        fail(key, value, alone)\n",
+        "                        pass\n",
+        ("tests/test_sweep.py::test_bad_specs_exit_2_with_one_line_before_any_run",),
+    ),
+    Mutant(
+        "sweep-axes-origin-dropped",
+        "an axis's bad value is named as the field alone, not as axes.<field>",
+        "src/unsprung/study/sweep/spec.py",
+        '    out.update({k: f"axes.{k}" for g in grids for k in g})\n',
+        "",
+        ("tests/test_sweep.py::test_bad_specs_exit_2_with_one_line_before_any_run",),
+    ),
+    Mutant(
         "plot-columns-endpoints",
         "the time histories keep each column's first and last sample, not its extremes",
         "src/unsprung/study/report/signals.py",

@@ -128,6 +128,9 @@ FATIGUE = "[base]\nroad = 'gerotek_fatigue'\nspeed_kmh = 60\n"
             FATIGUE + "[axes]\nk_s = [-5]\n",
             "k_s: must be in",
         ),
+        # a value the car refuses is named where the spec sets it, not as the vehicle
+        (FATIGUE + "[axes]\nm_u = [40, -5]\n", "axes.m_u = -5"),
+        (FATIGUE + "m_u = -5\n", "base.m_u = -5"),
         (
             FATIGUE + "'road.surface.roughness.n' = 'steep'\n",
             "surface.roughness.n",

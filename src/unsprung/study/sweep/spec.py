@@ -129,7 +129,7 @@ def parse_sweep(data: dict, path: Path) -> Sweep:
     axis_names = tuple(dict.fromkeys([k for g in grids for k in g] + list(sampled[0])))
     runs = _expand(base, grids, sampled, path)
     _check_params(base, grids, sampled[0], runs, path)
-    _check_runs(runs, path)
+    _check_runs(runs, path, _origins(base, grids, sampled[0]))
     digest = run_id({"runs": [run_id(r) for r in runs]})
     return Sweep(name or path.stem, path, axis_names, tuple(runs), batch_size, digest)
 
@@ -285,15 +285,28 @@ def _check_params(base: dict, grids: list[dict], ranges: dict, runs: list[dict],
         raise InputError(f"{path}: c_a: no controller of the sweep has an active gain")
 
 
-def _check_runs(runs: list[dict], path: Path) -> None:
-    """Every distinct value checked once: controllers, speeds, vehicles, roads."""
+def _origins(base: dict, grids: list[dict], sampled: dict) -> dict[str, str]:
+    """Where each field of the runs is set in the spec, as an error names it: ``axes.m_u``,
+    ``sample.k_s`` or ``base.speed_kmh`` (the axes first: they override the base)."""
+    out = {k: f"base.{k}" for k in base}
+    out.update({k: f"sample.{k}" for k in sampled})
+    out.update({k: f"axes.{k}" for g in grids for k in g})
+    return out
+
+
+def _check_runs(runs: list[dict], path: Path, origins: dict[str, str] | None = None) -> None:
+    """Every distinct value checked once: controllers, speeds, vehicles, roads. An error names
+    the field where the spec sets it (``origins``, e.g. ``axes.m_u``)."""
     from unsprung.car.config import SimConfig, check_speed
     from unsprung.car.tyre import TYRES
     from unsprung.car.vehicle import car_spec
     from unsprung.control.registry import get_law
 
+    origins = origins or {}
+
     def fail(field, value, exc):
-        raise InputError(f"{path}: {field} = {value!r}: {exc}") from None
+        where = origins.get(field, field)
+        raise InputError(f"{path}: {where} = {value!r}: {exc}") from None
 
     seen: dict[str, set] = {}
 
@@ -342,6 +355,12 @@ def _check_runs(runs: list[dict], path: Path) -> None:
             try:
                 car_spec(run["vehicle"], params)
             except InputError as exc:
+                # name the parameter that fails on its own, where the spec sets it
+                for key, value in params.items():
+                    try:
+                        car_spec(run["vehicle"], {key: value})
+                    except InputError as alone:
+                        fail(key, value, alone)
                 fail("vehicle", run["vehicle"], exc)
         variant = road_variant(run, path)
         if first("road", repr(variant)):
