@@ -893,6 +893,22 @@ MUTANTS: list[Mutant] = [
         ("tests/test_sweep.py::test_bad_specs_exit_2_with_one_line_before_any_run",),
     ),
     Mutant(
+        "cache-read-not-touched",
+        "an entry read is not marked as used, so the bound drops it by its age alone",
+        "src/unsprung/road/cache.py",
+        "    _touch(path_of(key))\n",
+        "",
+        ("tests/test_road_cache.py",),
+    ),
+    Mutant(
+        "cache-prunes-the-new-entry",
+        "the bound may remove the entry just written",
+        "src/unsprung/road/cache.py",
+        "        if path == keep:\n            continue\n",
+        "",
+        ("tests/test_road_cache.py",),
+    ),
+    Mutant(
         "plot-columns-endpoints",
         "the time histories keep each column's first and last sample, not its extremes",
         "src/unsprung/study/report/signals.py",

@@ -114,3 +114,33 @@ def test_cache_command_reports_and_clears_only_its_entries(cache_dir, capsys):
     assert main(["cache", "clear"]) == 0
     assert f"removed {count} entries" in capsys.readouterr().out
     assert cache.entries() == [] and keep.read_text() == "mine"
+
+
+def test_the_cache_keeps_within_its_bound_dropping_the_least_recently_used(cache_dir, monkeypatch):
+    # five 0.8 MB entries under a 3 MB bound: after each write the least recently used go
+    # until the rest fit, the one just written always stays, and one read keeps an old
+    # entry over a newer one nobody read (its use, not its age, counts)
+    import os
+
+    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_GB", "0.003")
+    arrays = {f"k{i}": np.full(100_000, float(i)) for i in range(5)}  # 0.8 MB each
+    for i, (key, a) in enumerate(list(arrays.items())[:3]):
+        assert cache.store(key, a)
+        os.utime(cache.path_of(key), (1000.0 + i, 1000.0 + i))  # distinct ages, oldest k0
+    assert cache.load("k0", (100_000,)) is not None  # k0 used now: k1 is the oldest
+    assert cache.store("k3", arrays["k3"])
+    left = {p.stem for p in cache.entries()}
+    assert left == {"k0", "k2", "k3"}
+    assert sum(p.stat().st_size for p in cache.entries()) <= 3e6
+    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_GB", "0.0005")  # below one entry: only the new one
+    assert cache.store("k4", arrays["k4"])
+    assert {p.stem for p in cache.entries()} == {"k4"}
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "lots", "inf"])
+def test_a_bad_cache_bound_is_one_line_naming_the_variable(cache_dir, monkeypatch, value):
+    from unsprung.errors import InputError
+
+    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_GB", value)
+    with pytest.raises(InputError, match="UNSPRUNG_CACHE_MAX_GB"):
+        cache.max_bytes()

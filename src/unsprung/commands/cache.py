@@ -10,8 +10,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "cache",
         help="the on-disk cache of road grids and tyre surfaces: info or clear",
         description="Road grids and wheel-centre surfaces are cached under $UNSPRUNG_CACHE_DIR "
-        "(default ~/.cache/unsprung); every entry is rebuilt on demand, so clearing only costs "
-        "time on the next run.",
+        "(default ~/.cache/unsprung), at most $UNSPRUNG_CACHE_MAX_GB (default 5 GB: the least "
+        "recently used entries go first); every entry is rebuilt on demand, so clearing only "
+        "costs time on the next run.",
     )
     p.add_argument("action", choices=("info", "clear"), help="show the cache, or delete it")
     p.set_defaults(func=run)
@@ -26,5 +27,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     found = cache.entries()
     size = sum(p.stat().st_size for p in found)
-    print(f"{cache.cache_dir()}: {len(found)} entries, {size / 1e6:.1f} MB")
+    print(
+        f"{cache.cache_dir()}: {len(found)} entries, {size / 1e6:.1f} MB"
+        f" (bound {cache.max_bytes() / 1e9:g} GB, ${cache.MAX_ENV_VAR}; least recently used"
+        " entries go first)"
+    )
     return 0

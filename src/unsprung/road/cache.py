@@ -10,6 +10,9 @@ every process that uses them (:func:`load_mapped`). A cache
 that cannot be written (read-only, full) is skipped: the cache only ever saves time.
 
 The directory is ``$UNSPRUNG_CACHE_DIR`` or ``~/.cache/unsprung``, entries under ``roads/``.
+It is bounded: after each entry written, the least recently used ones (an entry read is
+touched) are removed until the cache holds at most ``$UNSPRUNG_CACHE_MAX_GB`` (default
+:data:`DEFAULT_MAX_GB`) — a process that has an entry mapped keeps reading it.
 """
 
 from __future__ import annotations
@@ -27,6 +30,11 @@ from unsprung.fileio import atomic_write, ensure_dir
 #: Bump when a change to synthesis, features, CRG import or envelope changes their output.
 CODE_VERSION = "road-1"
 ENV_VAR = "UNSPRUNG_CACHE_DIR"
+MAX_ENV_VAR = "UNSPRUNG_CACHE_MAX_GB"
+#: The cache's default bound, GB: the default comparison's roads and surfaces take a few
+#: hundred MB (342 MB after ``unsprung bench``, README), so this holds several seed
+#: ensembles' before any entry is rebuilt.
+DEFAULT_MAX_GB = 5.0
 
 
 def cache_dir() -> Path:
@@ -60,6 +68,7 @@ def load(key: str, shape: tuple[int, ...]) -> np.ndarray | None:
         return None
     if _array_digest(array) != stored:
         return None
+    _touch(path_of(key))
     return array
 
 
@@ -72,6 +81,7 @@ def store(key: str, array: np.ndarray) -> bool:
             np.savez(fh, array=array, sha256=np.array(_array_digest(array)))
     except (OSError, InputError):
         return False
+    prune(keep=path_of(key))
     return True
 
 
@@ -90,6 +100,7 @@ def load_mapped(key: str, shape: tuple[int, ...], dtype) -> np.ndarray | None:
         return None
     if array.shape != tuple(shape) or array.dtype != np.dtype(dtype):
         return None
+    _touch(mapped_path_of(key))
     return array
 
 
@@ -101,7 +112,62 @@ def store_mapped(key: str, array: np.ndarray) -> bool:
             np.save(fh, np.ascontiguousarray(array), allow_pickle=False)
     except (OSError, InputError):
         return False
+    prune(keep=mapped_path_of(key))
     return True
+
+
+def max_bytes() -> int:
+    """The cache's bound, bytes (``$UNSPRUNG_CACHE_MAX_GB``, else :data:`DEFAULT_MAX_GB`).
+
+    Raises
+    ------
+    InputError
+        If the variable is set to anything but a positive number.
+    """
+    text = os.environ.get(MAX_ENV_VAR)
+    if not text:
+        return int(DEFAULT_MAX_GB * 1e9)
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise InputError(f"{MAX_ENV_VAR}={text!r}: must be a positive number of GB")
+    return int(value * 1e9)
+
+
+def prune(keep: Path | None = None) -> int:
+    """Remove the least recently used entries until the cache is within :func:`max_bytes`;
+    never ``keep`` (the entry just written). Returns the bytes removed."""
+    limit = max_bytes()
+    sized = []
+    for path in entries():
+        try:
+            sized.append((path, path.stat().st_size))
+        except FileNotFoundError:
+            continue
+    total = sum(n for _, n in sized)
+    removed = 0
+    for path, n in sized:  # oldest first
+        if total <= limit:
+            break
+        if path == keep:
+            continue
+        try:
+            path.unlink()
+        except FileNotFoundError:  # another process removed it
+            pass
+        total -= n
+        removed += n
+    return removed
+
+
+def _touch(path: Path) -> None:
+    """Mark an entry as used now (its modification time is the cache's recency)."""
+    try:
+        os.utime(path)
+    except OSError:  # a read-only cache: nothing to keep track of
+        pass
 
 
 def mapped_path_of(key: str) -> Path:
@@ -115,13 +181,18 @@ def path_of(key: str) -> Path:
 
 
 def entries() -> list[Path]:
-    """The cache's entries (``*.npz`` and mapped ``*.npy`` under :func:`cache_dir`), oldest
-    first."""
+    """The cache's entries (``*.npz`` and mapped ``*.npy`` under :func:`cache_dir`), least
+    recently used first."""
     root = cache_dir()
     if not root.is_dir():
         return []
-    found = [*root.glob("*.npz"), *root.glob("*.npy")]
-    return sorted(found, key=lambda p: p.stat().st_mtime)
+    dated = []
+    for path in [*root.glob("*.npz"), *root.glob("*.npy")]:
+        try:
+            dated.append((path.stat().st_mtime, path))
+        except FileNotFoundError:  # another process removed it meanwhile
+            continue
+    return [path for _, path in sorted(dated)]
 
 
 def clear() -> tuple[int, int]:
