@@ -122,7 +122,7 @@ def test_the_cache_keeps_within_its_bound_dropping_the_least_recently_used(cache
     # entry over a newer one nobody read (its use, not its age, counts)
     import os
 
-    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_GB", "0.003")
+    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_MB", "3")
     arrays = {f"k{i}": np.full(100_000, float(i)) for i in range(5)}  # 0.8 MB each
     for i, (key, a) in enumerate(list(arrays.items())[:3]):
         assert cache.store(key, a)
@@ -132,7 +132,7 @@ def test_the_cache_keeps_within_its_bound_dropping_the_least_recently_used(cache
     left = {p.stem for p in cache.entries()}
     assert left == {"k0", "k2", "k3"}
     assert sum(p.stat().st_size for p in cache.entries()) <= 3e6
-    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_GB", "0.0005")  # below one entry: only the new one
+    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_MB", "0.5")  # below one entry: only the new one
     assert cache.store("k4", arrays["k4"])
     assert {p.stem for p in cache.entries()} == {"k4"}
 
@@ -141,6 +141,6 @@ def test_the_cache_keeps_within_its_bound_dropping_the_least_recently_used(cache
 def test_a_bad_cache_bound_is_one_line_naming_the_variable(cache_dir, monkeypatch, value):
     from unsprung.errors import InputError
 
-    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_GB", value)
-    with pytest.raises(InputError, match="UNSPRUNG_CACHE_MAX_GB"):
+    monkeypatch.setenv("UNSPRUNG_CACHE_MAX_MB", value)
+    with pytest.raises(InputError, match="UNSPRUNG_CACHE_MAX_MB"):
         cache.max_bytes()

@@ -10,7 +10,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "cache",
         help="the on-disk cache of road grids and tyre surfaces: info or clear",
         description="Road grids and wheel-centre surfaces are cached under $UNSPRUNG_CACHE_DIR "
-        "(default ~/.cache/unsprung), at most $UNSPRUNG_CACHE_MAX_GB (default 5 GB: the least "
+        "(default ~/.cache/unsprung), at most $UNSPRUNG_CACHE_MAX_MB (default 2000 MB: the least "
         "recently used entries go first); every entry is rebuilt on demand, so clearing only "
         "costs time on the next run.",
     )
@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     size = sum(p.stat().st_size for p in found)
     print(
         f"{cache.cache_dir()}: {len(found)} entries, {size / 1e6:.1f} MB"
-        f" (bound {cache.max_bytes() / 1e9:g} GB, ${cache.MAX_ENV_VAR}; least recently used"
+        f" (bound {cache.max_bytes() / 1e6:g} MB, ${cache.MAX_ENV_VAR}; least recently used"
         " entries go first)"
     )
     return 0

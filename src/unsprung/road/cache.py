@@ -11,8 +11,8 @@ that cannot be written (read-only, full) is skipped: the cache only ever saves t
 
 The directory is ``$UNSPRUNG_CACHE_DIR`` or ``~/.cache/unsprung``, entries under ``roads/``.
 It is bounded: after each entry written, the least recently used ones (an entry read is
-touched) are removed until the cache holds at most ``$UNSPRUNG_CACHE_MAX_GB`` (default
-:data:`DEFAULT_MAX_GB`) — a process that has an entry mapped keeps reading it.
+touched) are removed until the cache holds at most ``$UNSPRUNG_CACHE_MAX_MB`` (default
+:data:`DEFAULT_MAX_MB`) — a process that has an entry mapped keeps reading it.
 """
 
 from __future__ import annotations
@@ -30,11 +30,11 @@ from unsprung.fileio import atomic_write, ensure_dir
 #: Bump when a change to synthesis, features, CRG import or envelope changes their output.
 CODE_VERSION = "road-1"
 ENV_VAR = "UNSPRUNG_CACHE_DIR"
-MAX_ENV_VAR = "UNSPRUNG_CACHE_MAX_GB"
-#: The cache's default bound, GB: the default comparison's roads and surfaces take a few
-#: hundred MB (342 MB after ``unsprung bench``, README), so this holds several seed
-#: ensembles' before any entry is rebuilt.
-DEFAULT_MAX_GB = 5.0
+MAX_ENV_VAR = "UNSPRUNG_CACHE_MAX_MB"
+#: The cache's default bound, MB: the default comparison's roads and surfaces take a few
+#: hundred MB (342 MB after ``unsprung bench``, README), so this holds them several times
+#: over before any entry is rebuilt.
+DEFAULT_MAX_MB = 2000.0
 
 
 def cache_dir() -> Path:
@@ -117,7 +117,7 @@ def store_mapped(key: str, array: np.ndarray) -> bool:
 
 
 def max_bytes() -> int:
-    """The cache's bound, bytes (``$UNSPRUNG_CACHE_MAX_GB``, else :data:`DEFAULT_MAX_GB`).
+    """The cache's bound, bytes (``$UNSPRUNG_CACHE_MAX_MB``, else :data:`DEFAULT_MAX_MB`).
 
     Raises
     ------
@@ -126,14 +126,14 @@ def max_bytes() -> int:
     """
     text = os.environ.get(MAX_ENV_VAR)
     if not text:
-        return int(DEFAULT_MAX_GB * 1e9)
+        return int(DEFAULT_MAX_MB * 1e6)
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
     if not value > 0 or value == float("inf"):
-        raise InputError(f"{MAX_ENV_VAR}={text!r}: must be a positive number of GB")
-    return int(value * 1e9)
+        raise InputError(f"{MAX_ENV_VAR}={text!r}: must be a positive number of MB")
+    return int(value * 1e6)
 
 
 def prune(keep: Path | None = None) -> int:
