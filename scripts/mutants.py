@@ -909,6 +909,14 @@ MUTANTS: list[Mutant] = [
         ("tests/test_road_cache.py",),
     ),
     Mutant(
+        "scenario-nominal-label",
+        "the scripts' table calls passive by the thesis's label, Nominal",
+        "src/unsprung/study/scenario.py",
+        'print(f"{DISPLAY.get(label, label):10s}" + "".join(cells))',
+        'print(f"{label:10s}" + "".join(cells))',
+        (REPORT,),
+    ),
+    Mutant(
         "plot-columns-endpoints",
         "the time histories keep each column's first and last sample, not its extremes",
         "src/unsprung/study/report/signals.py",

@@ -199,3 +199,16 @@ def test_time_histories_are_drawn_from_each_columns_least_and_greatest_value():
     # short signals pass through as they are
     t_short, short = pixel_columns(t[:1000], {"y": y[:1000]}, columns)
     np.testing.assert_array_equal(short["y"], y[:1000])
+
+
+def test_the_scenario_table_lists_passive_first_by_that_name(capsys):
+    # the scripts' table (thesis Tables 6.1-6.8 beside ours): the thesis calls its passive
+    # car Nominal and lists it last; here it is "passive" everywhere, first
+    from unsprung.study.scenario import print_table
+
+    rows = [_row("sh", 0.9), _row("passive"), _row("uns", 0.8)]
+    print_table(rows, "gerotek_potholes", 10.0)
+    lines = capsys.readouterr().out.splitlines()
+    models = [line.split()[0] for line in lines[2:]]
+    assert models == ["passive", "SH", "UNS"]
+    assert "Nominal" not in "\n".join(lines)

@@ -13,7 +13,9 @@ from pathlib import Path
 
 
 def print_table(rows: list[dict], road: str, speed: float) -> None:
-    from unsprung.study.report.summary import LABELS, ours_table
+    """``rows`` as the thesis's Table 6.x for ``road`` at ``speed`` (km/h), the thesis's
+    values in brackets, passive first."""
+    from unsprung.study.report.summary import DISPLAY, LABELS, ours_table
     from unsprung.study.thesis import COLUMNS, ROWS, full_car_table
 
     ours = ours_table({r["controller"]: r for r in rows})
@@ -22,7 +24,9 @@ def print_table(rows: list[dict], road: str, speed: float) -> None:
     title = f"thesis Table {thesis[0]} in brackets" if thesis else "no thesis table"
     print(f"{road}, {speed:g} km/h ({title})")
     print(head)
-    for label in ROWS:
+    # passive first, by the name it has everywhere else (the thesis's tables call it Nominal
+    # and list it last)
+    for label in ("Nominal", *(r for r in ROWS if r != "Nominal")):
         if label not in ours:
             continue
         cells = []
@@ -30,7 +34,7 @@ def print_table(rows: list[dict], road: str, speed: float) -> None:
             t = thesis[1][label][j] if thesis else None
             text = "—" if v is None else f"{v:.4g}"
             cells.append(f"{text + ('' if t is None else f' ({t:.4g})'):>19s}")
-        print(f"{label:10s}" + "".join(cells))
+        print(f"{DISPLAY.get(label, label):10s}" + "".join(cells))
     for r in rows:
         if r["status"] != "ok":
             print(f"{r['controller']} failed: {r['error']}")
