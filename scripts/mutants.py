@@ -917,6 +917,14 @@ MUTANTS: list[Mutant] = [
         (REPORT,),
     ),
     Mutant(
+        "replay-viewer-port-unchecked",
+        "a taken --web-port reaches the viewer, which prints its raw error",
+        "src/unsprung/commands/replay.py",
+        '        require_free_port(args.bind, args.web_port, "--web-port")\n',
+        "        pass\n",
+        (RECORD,),
+    ),
+    Mutant(
         "plot-columns-endpoints",
         "the time histories keep each column's first and last sample, not its extremes",
         "src/unsprung/study/report/signals.py",

@@ -390,3 +390,46 @@ def test_replay_reports_a_viewer_that_fails(rrd, capsys, monkeypatch):
     monkeypatch.setenv("DISPLAY", ":0")
     assert main(["replay", str(rrd)]) == 1
     assert "exited with status 1" in capsys.readouterr().err
+
+
+def test_replay_names_a_taken_viewer_port_in_one_line(rrd, capsys, monkeypatch):
+    # the viewer would print its own "Address already in use" and exit 1
+    import socket
+
+    monkeypatch.setattr(viewer, "wait_for_viewer", pytest.fail)
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        assert main(["replay", str(rrd), "--web", "--web-port", str(port)]) == 2
+    err = capsys.readouterr().err
+    assert f"--web-port {port}: taken" in err and len(err.strip().splitlines()) == 1
+
+
+def test_sigterm_stops_the_viewer_with_us(tmp_path):
+    # a viewer left running holds its port; SIGTERM (and SIGHUP) stop it as Ctrl-C does,
+    # and the command exits with 128 + 15
+    import os
+    import signal
+    import sys
+    import threading
+    import time
+
+    pid_file = tmp_path / "pid"
+    child = f"import os, time; open({str(pid_file)!r}, 'w').write(str(os.getpid())); time.sleep(60)"
+    threading.Timer(1.5, os.kill, (os.getpid(), signal.SIGTERM)).start()
+    before = signal.getsignal(signal.SIGTERM)
+    with pytest.raises(SystemExit) as info:
+        viewer.wait_for_viewer([sys.executable, "-c", child])
+    assert info.value.code == 128 + signal.SIGTERM
+    assert signal.getsignal(signal.SIGTERM) is before  # our handler is put back
+    pid = int(pid_file.read_text())
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    else:
+        pytest.fail(f"the viewer (pid {pid}) outlived the SIGTERM")

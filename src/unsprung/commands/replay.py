@@ -60,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
     from unsprung.record.viewer import (
         free_port,
         no_display,
+        require_free_port,
         serve_file,
         viewer_command,
         wait_for_viewer,
@@ -67,6 +68,8 @@ def run(args: argparse.Namespace) -> int:
     )
 
     path = check_rrd(args.file)
+    if args.web:  # the viewer's own port: taken, it would print its raw error and exit
+        require_free_port(args.bind, args.web_port, "--web-port")
     viewer_port = free_port(args.bind) if args.web else args.port
     cmd = viewer_command(path, web=args.web, bind=args.bind, port=viewer_port,
                          web_port=args.web_port)  # fmt: skip

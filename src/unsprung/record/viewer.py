@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -89,6 +90,22 @@ def web_address(
     return f"http://{host}:{web_port}/?url={data}"
 
 
+def require_free_port(bind: str, port: int, option: str) -> None:
+    """Refuse a port something already listens on, as one line naming ``option``.
+
+    Raises
+    ------
+    InputError
+        ``--web-port 9090: taken on 127.0.0.1 (Address already in use)``, say, where the
+        viewer itself would print its own error and exit.
+    """
+    with socket.socket() as s:
+        try:
+            s.bind((bind, port))
+        except OSError as exc:
+            raise InputError(f"{option} {port}: taken on {bind} ({exc.strerror})") from None
+
+
 def free_port(bind: str = "127.0.0.1") -> int:
     """A TCP port nobody listens on now (for the viewer's unused gRPC server)."""
     with socket.socket() as s:
@@ -152,9 +169,13 @@ def wait_for_viewer(cmd: list[str]) -> int:
     # its warnings and errors still reach it
     env = dict(os.environ, RUST_LOG=os.environ.get("RUST_LOG", "warn"))
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, env=env)
+    # SIGTERM and SIGHUP (a service manager, a closed terminal) stop the viewer too: else it
+    # outlives us, holding its port
+    main = threading.current_thread() is threading.main_thread()  # where handlers can be set
+    previous = {sig: signal.signal(sig, _stop) for sig in _STOP_SIGNALS} if main else {}
     try:
         return proc.wait()
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, _Stopped):
         proc.terminate()
         try:
             proc.wait(timeout=STOP_TIMEOUT_S)
@@ -162,3 +183,18 @@ def wait_for_viewer(cmd: list[str]) -> int:
             proc.kill()
             proc.wait()
         raise
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+class _Stopped(SystemExit):
+    """SIGTERM or SIGHUP while the viewer runs: exit with 128 + the signal's number."""
+
+
+def _stop(signum, frame) -> None:
+    raise _Stopped(128 + signum)
+
+
+#: The signals besides SIGINT that stop the viewer with us (those the platform has).
+_STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n))
