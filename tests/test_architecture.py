@@ -217,7 +217,7 @@ print(sorted({{m.split(".")[0] for m in sys.modules}} & set({heavy!r})))
     [
         "['--version'], ['--help']",
         "['run', '--road', 'nope', '--speed', '10'], ['run', '--road', 'flat', '--speed', '10',"
-        " '--controller', 'UNS']",
+        " '--controller', 'unz']",
         "['roads', 'export', '--help'], ['qc', 'frf', '--help'], ['metrics', '--help'],"
         " ['compare', '--help'], ['replay', '--help'], ['sweep', '--help'], ['bench', '--help']",
     ],
