@@ -22,6 +22,9 @@ from unsprung.road import load_road
 
 SEMI_ACTIVE = sorted(n for n, spec in LAWS.items() if spec.kind == "semi-active")
 
+# one worker for the module: its module fixtures are whole simulations, built once
+pytestmark = pytest.mark.xdist_group("full_car_signals")
+
 
 @pytest.fixture(scope="module")
 def potholes():

@@ -20,6 +20,9 @@ GEROTEK = [
     "gerotek_fatigue",
 ]
 
+# one worker for the module: its module fixtures are whole simulations, built once
+pytestmark = pytest.mark.xdist_group("simulate")
+
 
 @pytest.fixture(scope="module")
 def gerotek_runs():
