@@ -925,6 +925,22 @@ MUTANTS: list[Mutant] = [
         (RECORD,),
     ),
     Mutant(
+        "metrics-scored-ignored",
+        "metrics --scored scores the whole trace, lead-in and run-out included",
+        "src/unsprung/metrics/records.py",
+        "        rows = _scored_rows(path, header, rows)\n",
+        "        pass\n",
+        (CLI_METRICS,),
+    ),
+    Mutant(
+        "metrics-time-column-not-found",
+        "metrics looks for a column t only, not for a trace's t_s",
+        "src/unsprung/metrics/records.py",
+        'TIME_COLUMNS = ("t", "t_s")',
+        'TIME_COLUMNS = ("t",)',
+        (CLI_METRICS,),
+    ),
+    Mutant(
         "plot-columns-endpoints",
         "the time histories keep each column's first and last sample, not its extremes",
         "src/unsprung/study/report/signals.py",

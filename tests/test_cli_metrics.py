@@ -216,3 +216,25 @@ def test_iso_weighting_option_scores_with_iso_2631_table_values(tmp_path, capsys
     a = env * np.sin(2 * np.pi * 1.0 * t)
     iso = _run_json(capsys, str(_write_csv(tmp_path / "1.csv", t, a)), "--weighting", "iso")
     assert iso["msdv"] == pytest.approx(0.0235 * np.sqrt(np.sum(env**2) / fs / 2), rel=0.02)
+
+
+def test_a_run_trace_scores_as_the_run_did(tmp_path, capsys):
+    # run --trace's own file, read back by metrics: the time column t_s is found by itself,
+    # --scored keeps the rows run scored, and the thesis's metrics come out as run printed
+    # them (both from the same single-precision a_z; the trace keeps 9 digits). Without
+    # --scored the lead-in and run-out are scored too and VDV_ms moves by far more.
+    trace = tmp_path / "t.csv"
+    argv = ["run", "--road", "gerotek_fatigue", "--speed", "60", "--trace", str(trace), "--json"]
+    assert main(argv) == 0
+    ran = json.loads(capsys.readouterr().out)
+    assert main(["metrics", str(trace), "--scored", "--json"]) == 0
+    scored = json.loads(capsys.readouterr().out)
+    for key in ("vdv_v", "vdv_ms", "msdv", "a_peak"):
+        assert scored[key] == pytest.approx(ran[key], rel=1e-6), key
+    assert main(["metrics", str(trace), "--json"]) == 0
+    whole = json.loads(capsys.readouterr().out)
+    assert whole["duration_s"] > scored["duration_s"] + 1.0
+    # a trace without the column, asked for its scored rows: one line naming it
+    (tmp_path / "plain.csv").write_text("t,a\n" + "".join(f"{k / 1000},0\n" for k in range(3000)))
+    assert main(["metrics", str(tmp_path / "plain.csv"), "--scored"]) == 2
+    assert "'scored'" in capsys.readouterr().err

@@ -20,7 +20,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         "ISO MSDV and the weighted RMS.",
     )
     p.add_argument("file", metavar="FILE.csv", help="CSV with a header row and a time column (s)")
-    p.add_argument("--time-column", default="t", help="name of the time column (default: t)")
+    p.add_argument(
+        "--time-column",
+        default=None,
+        help="name of the time column (default: t, or t_s as unsprung run --trace writes it)",
+    )
+    p.add_argument(
+        "--scored",
+        action="store_true",
+        help="only the rows whose 'scored' column is 1: a trace's scored section, as run scores it",
+    )
     p.add_argument(
         "--column", default=None, help="acceleration column (default: first non-time column)"
     )
@@ -35,7 +44,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    record = read_record(args.file, time_column=args.time_column, column=args.column)
+    record = read_record(
+        args.file, time_column=args.time_column, column=args.column, scored=args.scored
+    )
     result = ride_comfort(record.values, record.fs_hz, weighting=args.weighting)
     # the sample rate as estimated from time stamps, to 9 digits (1000.0000000001102 is noise)
     fs_hz = float(f"{record.fs_hz:.9g}")

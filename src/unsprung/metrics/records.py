@@ -137,41 +137,78 @@ def _sample_rate(path: Path, time_column: str, t: np.ndarray, lines: list[int]) 
     return fs
 
 
-def read_record(path: str | Path, time_column: str = "t", column: str | None = None) -> Record:
+#: Time columns looked for when none is named: a record's ``t``, a trace's ``t_s``.
+TIME_COLUMNS = ("t", "t_s")
+#: The column that marks a trace's scored section (1 inside, 0 outside).
+SCORED_COLUMN = "scored"
+
+
+def read_record(
+    path: str | Path,
+    time_column: str | None = None,
+    column: str | None = None,
+    scored: bool = False,
+) -> Record:
     """Read one acceleration column and its time base from a CSV file.
 
     Parameters
     ----------
     path : str or Path
         CSV file with a header row.
-    time_column : str
-        Name of the time column, s.
+    time_column : str, optional
+        Name of the time column, s; default the first of :data:`TIME_COLUMNS` the file has
+        (``unsprung run --trace`` writes ``t_s``).
     column : str, optional
-        Name of the signal column; default the first column that is not ``time_column``.
+        Name of the signal column; default the first column that is not the time column.
+    scored : bool
+        Keep only the rows whose :data:`SCORED_COLUMN` is 1: a trace's scored section, the
+        rows ``unsprung run`` scores.
 
     Raises
     ------
     InputError
         Empty file, missing column, a row with more fields than the header, a value that is
         not a finite number, a time column that does not increase or is not uniform, a
-        sample rate under 100 Hz, or a record shorter than :data:`MIN_DURATION_S`.
+        sample rate under 100 Hz, a record shorter than :data:`MIN_DURATION_S`, or with
+        ``scored`` no scored column or scored rows that are not one stretch.
     """
     path = Path(path)
     header, rows = _parse_rows(path, _read_text(path))
+    if time_column is None:
+        time_column = next((c for c in TIME_COLUMNS if c in header), TIME_COLUMNS[0])
     if time_column not in header:
         raise InputError(
             f"{path}: header: no time column {time_column!r} (columns: {', '.join(header)})"
         )
-    others = [h for h in header if h != time_column]
+    skip = {time_column, SCORED_COLUMN} if scored else {time_column}
+    others = [h for h in header if h not in skip]
     if column is None:
         if not others:
             raise InputError(f"{path}: header: no signal column besides {time_column!r}")
         column = others[0]
-    elif column not in header or column == time_column:
+    elif column not in header or column in skip:
         raise InputError(
             f"{path}: header: no signal column {column!r} (columns: {', '.join(others)})"
         )
+    if scored:
+        rows = _scored_rows(path, header, rows)
     t = _column(path, time_column, header.index(time_column), rows)
     values = _column(path, column, header.index(column), rows)
     fs = _sample_rate(path, time_column, t, [line for line, _ in rows])
     return Record(path, column, t, values, fs)
+
+
+def _scored_rows(path: Path, header: list[str], rows: list) -> list:
+    """The rows of the one stretch whose scored column is 1."""
+    if SCORED_COLUMN not in header:
+        raise InputError(
+            f"{path}: header: no {SCORED_COLUMN!r} column to select the scored rows by"
+            " (unsprung run --trace writes one)"
+        )
+    flags = _column(path, SCORED_COLUMN, header.index(SCORED_COLUMN), rows)
+    inside = np.flatnonzero(flags == 1.0)
+    if inside.size == 0:
+        raise InputError(f"{path}: column {SCORED_COLUMN!r}: no row is 1 (nothing is scored)")
+    if inside[-1] - inside[0] + 1 != inside.size:
+        raise InputError(f"{path}: column {SCORED_COLUMN!r}: the rows at 1 are not one stretch")
+    return rows[inside[0] : inside[-1] + 1]
