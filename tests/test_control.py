@@ -320,3 +320,21 @@ def test_frs_printed_is_skyhook_above_f1_only():
         assert (frac > 0.5) == expect_sh
     with pytest.raises(ValueError, match="three crossovers"):
         build_controller("frs-printed", [IWM], crossovers_hz=(1.0, 2.0))
+
+
+def test_a_comparison_keys_its_tables_on_the_registered_names(tmp_path):
+    # compare (and the scenario scripts, through it) takes "PASSIVE" and writes "passive"
+    import csv
+
+    from unsprung.cli import main
+
+    road = tmp_path / "r.toml"
+    road.write_text('name = "r"\ndescription = "r"\nlength_m = 16.0\nwidth_m = 4.0\nseed = 3\n'
+                    "lead_in_m = 8.0\ntaper_m = 1.0\nrun_out_m = 6.0\n[surface.iso8608]\n"
+                    'class = "C"\n')  # fmt: skip
+    out = tmp_path / "out"
+    argv = ["compare", "--roads", str(road), "--speeds", "72", "--controllers", "PASSIVE",
+            "--out", str(out), "--no-rrd", "--jobs", "1"]  # fmt: skip
+    assert main(argv) == 0
+    rows = list(csv.DictReader((out / "kpis.csv").open()))
+    assert [r["controller"] for r in rows] == ["passive"]

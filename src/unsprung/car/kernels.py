@@ -52,7 +52,7 @@ def fill_state_sensors(qpos, qvel, raw, out, chassis_z, cst):
     """Position and velocity sensors of the state into ``out`` (n_sim, n_sensordata).
 
     ``raw`` is MuJoCo's sensordata (its acceleration sensors are of the last step and are
-    kept); ``cst`` is :meth:`StateConstants.as_tuple`. ``chassis_z`` (n_sim, 3) receives
+    kept); ``cst`` is :attr:`StateSensors.constants`. ``chassis_z`` (n_sim, 3) receives
     the chassis z axis in the world. Per car: the rotation R of the chassis quaternion;
     ``[W | R]`` with W = R [ω]× (ω in the chassis frame, as MuJoCo's free joint has it);
     body sites' and hubs' velocities ``v + W r + R e_z ḣ`` and wheel centres' positions
@@ -103,7 +103,8 @@ def fill_state_sensors(qpos, qvel, raw, out, chassis_z, cst):
 def _surface(coef, g, x, y):
     """The bilinear wheel-centre surface at (x, y) less the grid's offset, and the
     cell's slope factor along y (less 1/dy): ``(h, c2 + c3·fx)``. ``g`` is a grid's row of
-    :class:`GridConstants` (x0, y0, 1/dx, 1/dy, dy, offset, u_max, v_max, cells per row)."""
+    :meth:`SurfaceGrid.constants` (x0, y0, 1/dx, 1/dy, dy, offset, u_max, v_max, cells per
+    row)."""
     u = min(max((x - g[0]) * g[2], 0.0), g[6])
     v = min(max((y - g[1]) * g[3], 0.0), g[7])
     ix = int(u)  # u ≥ 0: truncation is floor
@@ -119,6 +120,19 @@ def _surface(coef, g, x, y):
 
 
 @_jit
+def _end_height(coef, g, x, y, half_base):
+    """C at one end of the secant (the mean of the two cams ``half_base`` either side for
+    the tandem, ``half_base`` ≥ 0) and that end's two terms of the plane's slope along y
+    (its cams', or the end's and 0), kept apart so the four add in one fixed order."""
+    if half_base < 0.0:
+        h, sy = _surface(coef, g, x, y)
+        return h + g[5], sy * (0.5 / g[4]), 0.0
+    ha, sa = _surface(coef, g, x + -half_base, y)
+    hb, sb = _surface(coef, g, x + half_base, y)
+    return 0.5 * ((ha + g[5]) + (hb + g[5])), sa * (0.25 / g[4]), sb * (0.25 / g[4])
+
+
+@_jit
 def patch_plane(coef, g, x, y, travel, half_base, probe_radius, min_secant):
     """One ground patch: the plane on the secant of C over the coming step.
 
@@ -128,28 +142,17 @@ def patch_plane(coef, g, x, y, travel, half_base, probe_radius, min_secant):
     floats.
     """
     d = max(travel, min_secant)
-    ends = (x, x + d)
-    h = np.empty(2)
-    g_y = 0.0
-    if half_base < 0.0:
-        for e in range(2):
-            he, sy = _surface(coef, g, ends[e], y)
-            h[e] = he + g[5]
-            g_y += sy * (0.5 / g[4])
-    else:
-        for e in range(2):
-            ha, sa = _surface(coef, g, ends[e] + -half_base, y)
-            hb, sb = _surface(coef, g, ends[e] + half_base, y)
-            h[e] = 0.5 * ((ha + g[5]) + (hb + g[5]))
-            g_y += sa * (0.25 / g[4])
-            g_y += sb * (0.25 / g[4])
-    g_x = (h[1] - h[0]) / d
+    # the secant's two ends, at x and x + d (no array: this runs for every corner and pass)
+    h0, a0, b0 = _end_height(coef, g, x, y, half_base)
+    h1, a1, b1 = _end_height(coef, g, x + d, y, half_base)
+    g_y = (((0.0 + a0) + b0) + a1) + b1
+    g_x = (h1 - h0) / d
     norm = math.sqrt((1.0 + g_x * g_x) + g_y * g_y)
     inv = 1.0 / norm
     return (
         x + 0.5 * d,
         y,
-        0.5 * (h[0] + h[1]) - probe_radius * norm,
+        0.5 * (h0 + h1) - probe_radius * norm,
         norm + 1.0,
         g_y,
         -g_x,
@@ -209,7 +212,7 @@ def _plan_car(i, qpos, sens, coefs, grid_of, g, plan_pos, plan_quat, plan_normal
 def _seat_car(i, k, qpos, qvel, sens, chassis_z, plan_normal, plan_offset, cst, seat_depth):
     """Seat simulation i's treads on plan step k's patches; True if a tread moved.
 
-    See :meth:`unsprung.car.plant.FullCarPlant._seat_treads` for why and how.
+    See :meth:`unsprung.car.plant.FullCarPlant.update_patches` for why and how.
     """
     a_wheel, a_hub, q_tyre, hang_q = cst[0], cst[1], cst[2], cst[3]
     v_tyre, a_tpos = cst[12], cst[13]
@@ -257,9 +260,8 @@ def update_patches(step, passes, qpos, qvel, sens, chassis_z, mocap_pos, mocap_q
             for c in range(4):
                 for r in range(3):
                     mocap_pos[i, c, r] = plan_pos[step, i, c, r]
-                for r in range(3):
+                for r in range(4):
                     mocap_quat[i, c, r] = plan_quat[step, i, c, r]
-                mocap_quat[i, c, 3] = plan_quat[step, i, c, 3]
             if not _seat_car(i, step, qpos, qvel, sens, chassis_z, plan_normal, plan_offset,
                              cst, seat_depth):  # fmt: skip
                 break

@@ -65,22 +65,22 @@ class StateSensors:
             kind: np.array([model.joint(f"{c}_{kind}").id for c in CORNERS])
             for kind in ("susp", "tyre")
         }
-        self.q_susp = model.jnt_qposadr[joint["susp"]]
-        self.q_tyre = model.jnt_qposadr[joint["tyre"]]
-        self.v_susp = model.jnt_dofadr[joint["susp"]]
-        self.v_tyre = model.jnt_dofadr[joint["tyre"]]
-        adr = {
-            kind: np.array([model.sensor(name.format(c=c)).adr[0] for c in CORNERS])
+        # indices as intp: one numba signature whatever MuJoCo's index types
+        self.q_susp = model.jnt_qposadr[joint["susp"]].astype(np.intp)
+        self.q_tyre = model.jnt_qposadr[joint["tyre"]].astype(np.intp)
+        self.v_susp = model.jnt_dofadr[joint["susp"]].astype(np.intp)
+        self.v_tyre = model.jnt_dofadr[joint["tyre"]].astype(np.intp)
+        #: sensordata addresses per corner, by kind (body_vel, hub_vel, …)
+        self.adr = {
+            kind: np.array([model.sensor(name.format(c=c)).adr[0] for c in CORNERS], np.intp)
             for name, kind in _CORNER_SENSORS
         }
-        self.adr = adr
         #: what :func:`unsprung.car.kernels.fill_state_sensors` reads of the model
-        index = [np.asarray(a, dtype=np.intp) for a in (self.q_susp, self.q_tyre, self.v_susp)]
-        index += [
-            np.asarray(adr[k], dtype=np.intp)
-            for k in ("body_vel", "hub_vel", "wheel_pos", "susp_pos", "tyre_pos", "susp_vel")
-        ]
-        self.constants = (self.site_r, self.hub_r, *index)
+        self.constants = (
+            self.site_r, self.hub_r, self.q_susp, self.q_tyre, self.v_susp,
+            *(self.adr[k] for k in ("body_vel", "hub_vel", "wheel_pos", "susp_pos", "tyre_pos",
+                                    "susp_vel")),
+        )  # fmt: skip
         #: the chassis z axis in the world (n_sim, 3) of the state last filled
         self.chassis_z = np.zeros((0, 3))
 

@@ -269,13 +269,12 @@ class FullCarPlant:
         self._patch_step = 0
         self._hang_q = self.info.tyre_hang_q
         sensors = self._state_sensors
-        adr = sensors.constants[5:]  # body_vel, hub_vel, wheel_pos, susp_pos, tyre_pos, ...
         # what the kernel reads (unsprung.car.kernels._plan_car and _seat_car, in this order)
         self._patch_constants = (
-            adr[2], adr[1], sensors.constants[3], np.asarray(self._hang_q, dtype=float),
-            float(self.cfg.timestep), float(info.probe_radius), MIN_SECANT_M, self._tandem,
-            float(info.wheel_radius), CAM_SHIFT, Q_RA1, Q_RA2,
-            np.asarray(self._v_tyre, dtype=np.intp), adr[4],
+            sensors.adr["wheel_pos"], sensors.adr["hub_vel"], sensors.q_tyre,
+            np.asarray(self._hang_q, dtype=float), float(self.cfg.timestep),
+            float(info.probe_radius), MIN_SECANT_M, self._tandem, float(info.wheel_radius),
+            CAM_SHIFT, Q_RA1, Q_RA2, sensors.v_tyre, sensors.adr["tyre_pos"],
         )  # fmt: skip
         patch = [self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS]
         if patch != [0, 1, 2, 3]:

@@ -55,14 +55,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from unsprung.control.registry import canonical_law_name
     from unsprung.study.compare import CompareSettings, run_compare, terminal_progress
 
     settings = CompareSettings(
         config=sim_config(args),
         roads=args.roads,
         speeds=args.speeds,
-        controllers=[canonical_law_name(c) for c in args.controllers],
+        controllers=args.controllers,
         vehicle=args.vehicle,
         out=Path(args.out),
         rrd=not args.no_rrd,

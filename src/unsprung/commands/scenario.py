@@ -15,7 +15,6 @@ from unsprung.errors import InputError
 
 def scenario_main(road: str, speed_kmh: float, argv: list[str] | None = None) -> int:
     """Run one road and speed from the command line ``argv``; returns the exit status."""
-    from unsprung.control.registry import canonical_law_name
     from unsprung.study.scenario import print_table, run_scenario
     from unsprung.study.thesis import DEFAULT_CONTROLLERS
 
@@ -25,8 +24,9 @@ def scenario_main(road: str, speed_kmh: float, argv: list[str] | None = None) ->
     add_output_options(p, f"results/{road}_{speed_kmh:g}")
     args = p.parse_args(argv)
     try:
-        controllers = [canonical_law_name(c) for c in args.controllers]
-        result = run_scenario(road, speed_kmh, controllers, args.vehicle, args.out, not args.no_rrd)
+        result = run_scenario(
+            road, speed_kmh, args.controllers, args.vehicle, args.out, not args.no_rrd
+        )
     except InputError as exc:
         print(f"unsprung: error: {exc}", file=sys.stderr)
         return 2

@@ -25,7 +25,7 @@ from pathlib import Path
 from unsprung.car.plant import check_road_fits
 from unsprung.car.simulate import Case, SimConfig, check_speed, simulate_cases
 from unsprung.car.vehicle import build_car
-from unsprung.control.registry import get_law
+from unsprung.control.registry import canonical_law_name, get_law
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_bytes, write_json, write_text
 from unsprung.road.variant import RoadVariant, built
@@ -264,6 +264,9 @@ def run_compare(
     recordings); the tables are rewritten whenever a batch completes. ``progress(label,
     fraction)`` is called as the work goes on.
     """
+    # laws by their registered names (UNS is uns), so every table keys on one spelling
+    names = [canonical_law_name(c) if isinstance(c, str) else c for c in settings.controllers]
+    settings = replace(settings, controllers=names)
     roads, car = validate(settings)
     out = ensure_dir(settings.out)
     runs_dir = ensure_dir(out / "runs") if settings.rrd else None
