@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 from unsprung.car.vehicle import CORNERS
-from unsprung.study.columns import IDENTITY, difference_table, doubts, largest_differences
+from unsprung.study.columns import IDENTITY, difference_table, doubt_of, largest_differences
 
 
 def _rows(path: Path) -> tuple[list[dict], dict]:
@@ -39,9 +39,9 @@ def _rows(path: Path) -> tuple[list[dict], dict]:
 
 def side_by_side(rows_a, rows_b, keys, controller=None) -> str:
     """A Markdown table: per run, each key before → after, the lift-off share of the wheel
-    most in the air, and the doubt flags (⚠) before → after."""
+    most in the air, and the doubt (none / minor / major) before → after."""
     b = {tuple(r[k] for k in IDENTITY): r for r in rows_b}
-    head = ["run", *keys, "lift-off (max wheel)", "doubtful"]
+    head = ["run", *keys, "lift-off (max wheel)", "doubt"]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for r in rows_a:
         if controller and r["controller"] != controller:
@@ -56,10 +56,12 @@ def side_by_side(rows_a, rows_b, keys, controller=None) -> str:
         cells = [f"{r['road'].removeprefix('gerotek_')} {r['speed_kmh']:g} {r['controller']}"]
         cells += [f"{r[k]:.4g} → {s[k]:.4g}" for k in keys]
         cells.append(f"{100 * lift(r):.1f} → {100 * lift(s):.1f} %")
-        cells.append(f"{'⚠' if doubts(r) else '–'} → {'⚠' if doubts(s) else '–'}")
+        cells.append(f"{doubt_of(r).level} → {doubt_of(s).level}")
         lines.append("| " + " | ".join(cells) + " |")
-    flagged = [sum(bool(doubts(r)) for r in rows) for rows in (rows_a, rows_b)]
-    lines.append(f"\nDoubtful runs: {flagged[0]} of {len(rows_a)} → {flagged[1]} of {len(rows_b)}")
+    flagged = [sum(doubt_of(r).major for r in rows) for rows in (rows_a, rows_b)]
+    lines.append(
+        f"\nMajor doubt: {flagged[0]} of {len(rows_a)} runs → {flagged[1]} of {len(rows_b)}"
+    )
     return "\n".join(lines)
 
 

@@ -20,8 +20,9 @@ from pathlib import Path
 
 from unsprung.car.config import SimConfig
 from unsprung.commands.page import page_main
+from unsprung.metrics.doubt import worst
+from unsprung.study.columns import doubt_of
 from unsprung.study.compare import DEFAULT_CONTROLLERS, CompareSettings, run_compare
-from unsprung.study.report.summary import doubts
 
 KPIS = ("vdv_v", "a_peak", "sigma_fz")
 LAWS = [c for c in DEFAULT_CONTROLLERS if c != "passive"]
@@ -47,8 +48,8 @@ def page(ideal: dict, real: dict, lag: float) -> str:
         "relative to the passive car on the same road and speed, ideal sensing → realistic",
         f"sensing with a {1000 * lag:g} ms actuator lag (unsprung.car.sensing: accelerometers",
         "with 300 µg/√Hz noise and 20 mg bias, velocities integrated from them through a",
-        "0.3 Hz high-pass, a stroke sensor with 0.2 mm noise). ⚠: a physically doubtful run",
-        "(a wheel in the air over 5 % of the time, a stop hit or a saturated actuator).",
+        "0.3 Hz high-pass, a stroke sensor with 0.2 mm noise). ⚠ / †: a major / minor doubt",
+        "of either run (docs/metrics.md has the thresholds).",
         "",
     ]
     for key in KPIS:
@@ -57,7 +58,8 @@ def page(ideal: dict, real: dict, lag: float) -> str:
         for case in cases:
             cells = []
             for law in LAWS:
-                mark = " ⚠" if doubts(real[(*case, law)]) or doubts(ideal[(*case, law)]) else ""
+                doubt = worst(doubt_of(real[(*case, law)]), doubt_of(ideal[(*case, law)]))
+                mark = f" {doubt.mark}" if doubt.mark else ""
                 cells.append(
                     f"{ratio(ideal, case, law, key):.3f} → {ratio(real, case, law, key):.3f}{mark}"
                 )

@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +12,8 @@ from scipy import signal
 from unsprung.cli import main
 from unsprung.metrics.weighting import WV, get_weighting
 from unsprung.resources import example_record
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def _write_csv(path, t, a, header="t,a_z"):
@@ -218,15 +221,35 @@ def test_iso_weighting_option_scores_with_iso_2631_table_values(tmp_path, capsys
     assert iso["msdv"] == pytest.approx(0.0235 * np.sqrt(np.sum(env**2) / fs / 2), rel=0.02)
 
 
-def test_a_run_trace_scores_as_the_run_did(tmp_path, capsys):
+@pytest.fixture(scope="module")
+def fatigue_trace(tmp_path_factory):
+    """``run --trace --json`` of SH on fatigue at 60 km/h: the trace file, what run printed
+    as JSON and on stderr."""
+    import contextlib
+    import io
+
+    trace = tmp_path_factory.mktemp("trace") / "t.csv"
+    argv = ["run", "--road", "gerotek_fatigue", "--speed", "60", "--controller", "sh",
+            "--trace", str(trace), "--json"]  # fmt: skip
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        assert main(argv) == 0
+    return trace, json.loads(out.getvalue()), err.getvalue()
+
+
+def test_a_run_trace_scores_as_the_run_did(fatigue_trace, tmp_path, capsys):
     # run --trace's own file, read back by metrics: the time column t_s is found by itself,
     # --scored keeps the rows run scored, and the thesis's metrics come out as run printed
     # them (both from the same single-precision a_z; the trace keeps 9 digits). Without
     # --scored the lead-in and run-out are scored too and VDV_ms moves by far more.
-    trace = tmp_path / "t.csv"
-    argv = ["run", "--road", "gerotek_fatigue", "--speed", "60", "--trace", str(trace), "--json"]
-    assert main(argv) == 0
-    ran = json.loads(capsys.readouterr().out)
+    trace, ran, err = fatigue_trace
+    # SH at 60 km/h on fatigue has its rear wheels in the air over 40 % of the time: a
+    # major doubt, in the JSON and as one warning line on stderr (stdout stays one object)
+    assert ran["liftoff_rl"] > 0.05 and ran["doubt"] == "major"
+    assert f"liftoff_rl={ran['liftoff_rl']:.3g}" in ran["doubt_reasons"].split("; ")
+    warning = [line for line in err.splitlines() if "warning" in line]
+    expected = f"unsprung: warning: major doubt: {ran['doubt_reasons']} (README: Metrics, Doubt)"
+    assert warning == [expected]
     assert main(["metrics", str(trace), "--scored", "--json"]) == 0
     scored = json.loads(capsys.readouterr().out)
     for key in ("vdv_v", "vdv_ms", "msdv", "a_peak"):
@@ -238,3 +261,60 @@ def test_a_run_trace_scores_as_the_run_did(tmp_path, capsys):
     (tmp_path / "plain.csv").write_text("t,a\n" + "".join(f"{k / 1000},0\n" for k in range(3000)))
     assert main(["metrics", str(tmp_path / "plain.csv"), "--scored"]) == 2
     assert "'scored'" in capsys.readouterr().err
+
+
+def test_a_run_agrees_with_quantities_computed_here_from_its_inputs(fatigue_trace):
+    # The run checked against what this test computes from the road file, the commanded
+    # speed and Table 2.2 alone (not from the code under test): a slip in the time base
+    # (a step in ms, a recording rate taken for the physics rate), in the scored section or
+    # in a per-wheel quantity fails one of these.
+    import tomllib
+
+    trace, ran, _ = fatigue_trace
+    road = tomllib.loads((REPO / "roads" / "gerotek_fatigue.toml").read_text())
+    length_m = road["length_m"]  # the scored section, 160 m
+    wheelbase_m, mass_kg, a_m, b_m, g = 2.800, 1619.96, 1.075, 1.725, 9.81  # Table 2.2; MJCF g
+    v_cmd = 60.0 / 3.6
+    dt = 1e-3  # run's default physics step, recorded every step
+    names = trace.read_text().splitlines()[0].split(",")
+    data = np.loadtxt(trace, delimiter=",", skiprows=1)
+    col = {n: data[:, i] for i, n in enumerate(names)}
+    scored = col["scored"] == 1.0
+    rows = np.flatnonzero(scored)
+    assert np.all(np.diff(rows) == 1)  # one stretch
+    # the time base: a row per physics step, and the scored time is its rows' count × dt
+    np.testing.assert_allclose(np.diff(col["t_s"]), dt, atol=2e-7)  # 9 digits of t ≤ 100 s
+    assert ran["sim_time_s"] == pytest.approx(rows.size * dt, abs=1e-9)
+    # distance: from the front axle entering the section to the rear axle leaving it, the
+    # CoG covers the section plus the wheelbase; each end is found to within one step
+    x = col["x_m"][rows]
+    span = x[-1] - x[0]
+    step = v_cmd * dt * 1.05  # one step's travel (the speed within 5 %, checked below)
+    assert length_m + wheelbase_m - 2 * step <= span <= length_m + wheelbase_m + 1e-6
+    # the commanded speed held on average, and the duration is the distance over it
+    v_mean = col["speed_mps"][rows].mean()
+    assert v_mean == pytest.approx(v_cmd, rel=0.01)  # the driver's 1 s mean within 1 %
+    assert ran["speed_mean_kmh"] == pytest.approx(3.6 * v_mean, rel=1e-6)
+    # Σ v dt is the distance, to the trapezoid's error over one step at each end
+    assert rows.size * dt * v_mean == pytest.approx(span, abs=2 * step)
+    assert rows.size * dt == pytest.approx((length_m + wheelbase_m) / v_cmd, rel=0.01)
+    # per wheel: σ_Fz (eq. 2.16), e_c (eq. 2.17) and the lift-off share (F_z < 2 % of F_z0)
+    # from the trace's columns and the static loads of Table 2.2 (the weight shared by the
+    # axles by the CoG's position, half per wheel)
+    f_z0 = {"fl": mass_kg * g * b_m / (a_m + b_m) / 2, "rl": mass_kg * g * a_m / (a_m + b_m) / 2}
+    f_z0.update(fr=f_z0["fl"], rr=f_z0["rl"])
+    sigmas = []
+    for c in ("fl", "fr", "rl", "rr"):
+        f_z = col[f"fz_{c}_n"][rows]
+        sigma = np.sqrt(np.mean(((f_z - f_z0[c]) / f_z0[c]) ** 2))
+        sigmas.append(sigma)
+        # the model's static loads are the compiled masses', equal to Table 2.2's within
+        # 1e-4 (test_vehicle): σ moves by less than that share of itself
+        assert ran[f"sigma_fz_{c}"] == pytest.approx(sigma, rel=1e-4), c
+        e_c = np.max(np.abs(col[f"fc_{c}_n"][rows]))
+        assert ran[f"e_c_{c}"] == pytest.approx(e_c, rel=1e-6), c  # the trace's 9 digits
+        liftoff = np.mean(f_z < 0.02 * f_z0[c])
+        # a sample within 1e-4 F_z0 of the threshold may fall either side: a few rows
+        assert ran[f"liftoff_{c}"] == pytest.approx(liftoff, abs=5 / rows.size), c
+    assert ran["sigma_fz"] == pytest.approx(np.mean(sigmas), rel=1e-4)
+    assert ran["e_c"] > 0.0 and ran["liftoff_rl"] > 0.05  # the checks above had work to do

@@ -57,3 +57,12 @@ def test_no_issue_numbers_outside_references_or_session_narration():
             if any(p.search(line) for p in OUTSIDE):
                 found.append(f"{path.relative_to(REPO)}:{n}: {line.strip()[:80]}")
     assert not found, "\n".join(found)
+
+
+def test_readme_doubt_table_is_the_codes():
+    from unsprung.metrics.doubt import markdown_table as doubt_table
+
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    block = re.search(r"<!-- doubt-table -->\n(.*?)\n<!-- /doubt-table -->", text, re.S)
+    assert block, "README.md has no <!-- doubt-table --> block"
+    assert block.group(1) == doubt_table(), "regenerate it: metrics.doubt.markdown_table()"

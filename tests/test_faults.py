@@ -2,6 +2,7 @@
 output, interrupts. Each ends with a clear report and whole outputs."""
 
 import csv
+import io
 import os
 import signal
 import subprocess
@@ -16,6 +17,7 @@ from unsprung.car.simulate import simulate_batch
 from unsprung.cli import main
 from unsprung.control.controllers import ActiveSkyhook, Controller
 from unsprung.errors import InputError
+from unsprung.study import compare
 from unsprung.study.compare import CompareSettings, run_compare
 
 SHORT_ROAD = """name = "short"
@@ -172,7 +174,7 @@ def test_full_disk_at_the_cli_is_one_line_exit_1(tmp_path, short_road, capsys, m
     assert status == 1 and "No space left on device" in err and "Traceback" not in err
 
 
-def test_an_interrupt_leaves_whole_outputs_and_a_rerun_matches(tmp_path, short_road):
+def test_an_interrupt_leaves_whole_outputs_and_a_rerun_matches(tmp_path, short_road, monkeypatch):
     out = tmp_path / "out"
     settings = CompareSettings(
         roads=[str(short_road)],
@@ -183,12 +185,15 @@ def test_an_interrupt_leaves_whole_outputs_and_a_rerun_matches(tmp_path, short_r
         jobs=1,
     )
 
-    def interrupt_in_the_second_batch(label, frac):
-        if frac > 0.75 and "done" not in label:  # the 36 km/h batch is the first 2/3
-            raise KeyboardInterrupt
+    class InterruptInTheSecondBatch(compare.StudyProgress):
+        def batch(self, key, label, share, car_steps):
+            if key == 1 and share > 0.5:  # the 36 km/h batch (longer) is the first, key 0
+                raise KeyboardInterrupt
 
+    monkeypatch.setattr(compare, "StudyProgress", InterruptInTheSecondBatch)
     with pytest.raises(KeyboardInterrupt):
-        run_compare(settings, interrupt_in_the_second_batch)
+        run_compare(settings, progress=io.StringIO())
+    monkeypatch.undo()
     rows = list(csv.DictReader((out / "kpis.csv").open()))
     assert [r["speed_kmh"] for r in rows] == ["36", "36"]  # the first batch, whole
     assert len(list((out / "runs").glob("*.rrd"))) == 2

@@ -39,14 +39,14 @@ def _summary(rows):
 
 def test_a_run_with_a_wheel_in_the_air_is_flagged_and_its_findings_counted_apart():
     # Table 6.5: SH and UNS both better than nominal in a_peak, VDV_v, VDV_ms and σ_Fz. Our
-    # UNS is better in all four but has its rear left wheel in the air 30 % of the time; our
-    # SH is better in three and worse in σ_Fz (0.32 against passive's 0.3)
+    # UNS is better in all four but has its rear left wheel in the air 30 % of the time (a
+    # major doubt); our SH is better in three and worse in σ_Fz (0.32 against passive's 0.3)
     rows = [_row("passive"), _row("uns", 0.8, sigma_fz=0.25, liftoff_rl=0.3),
             _row("sh", 0.9, sigma_fz=0.32)]  # fmt: skip
     text = _summary(rows)
     assert "| UNS ⚠ |" in text and "| SH |" in text  # SH is sound: no flag
-    assert "a wheel in the air 30 % of the time" in text
-    assert "**Physically doubtful runs: 1 of 3**" in text
+    assert "| major: liftoff_rl=0.3 |" in text  # the checks table's doubt column
+    assert "**Physically doubtful runs: 1 of 3 major, 0 minor**" in text
     # SH's four findings are sound (three reproduced); UNS's four are counted apart
     sound = "reproduced 3 of 4; from physically doubtful runs, not counted: reproduced 4 of 4"
     assert sound in text
@@ -55,10 +55,20 @@ def test_a_run_with_a_wheel_in_the_air_is_flagged_and_its_findings_counted_apart
     assert "No run is physically doubtful" in clean and "| UNS ⚠" not in clean
 
 
-def test_stop_hits_and_saturation_make_a_run_doubtful():
+def test_doubt_is_graded_and_a_ratio_inherits_the_passive_runs():
+    # passive hit its stops 3 times (major); SH saturated 1 % of the time (minor). SH's
+    # absolute row is marked minor, its ratios to passive major (passive's doubt), and only
+    # the major doubt sets findings apart: all 4 of SH's involve the doubtful passive run
     text = _summary([_row("passive", stop_hits=3), _row("sh", 0.9, saturation=0.01)])
-    assert "3 stop hits" in text and "actuator saturated 1.0 % of the time" in text
-    assert "**Physically doubtful runs: 2 of 2**" in text
+    absolute, relative = text.split("Relative to the passive car", 1)
+    assert "| SH † |" in absolute and "| SH ⚠ |" in relative.split("Wheels in the air")[0]
+    assert "| major: stop_hits=3 |" in text and "| minor: saturation=0.01 |" in text
+    assert "**Physically doubtful runs: 1 of 2 major, 1 minor**" in text
+    assert "passive): reproduced 0 of 0; from physically doubtful runs, not counted" in text
+    # a single stop touch alone is minor: counted, marked †
+    text = _summary([_row("passive"), _row("sh", 0.9, stop_hits=1)])
+    assert "| SH † |" in text and "not counted" not in text
+    assert "**Physically doubtful runs: 0 of 2 major, 1 minor**" in text
 
 
 @pytest.fixture
@@ -206,9 +216,63 @@ def test_the_scenario_table_lists_passive_first_by_that_name(capsys):
     # car Nominal and lists it last; here it is "passive" everywhere, first
     from unsprung.study.scenario import print_table
 
-    rows = [_row("sh", 0.9), _row("passive"), _row("uns", 0.8)]
+    rows = [_row("sh", 0.9), _row("passive"), _row("uns", 0.8, liftoff_rl=0.3)]
     print_table(rows, "gerotek_potholes", 10.0)
     lines = capsys.readouterr().out.splitlines()
-    models = [line.split()[0] for line in lines[2:]]
+    models = [line.split()[0] for line in lines[2:5]]
     assert models == ["passive", "SH", "UNS"]
     assert "Nominal" not in "\n".join(lines)
+    # UNS's wheel in the air: marked in its row, the reason below the table
+    assert lines[4].startswith("UNS ⚠ ") and lines[2].split()[1] != "⚠"
+    assert lines[-1] == "  ⚠ UNS: major: liftoff_rl=0.3"
+
+
+def test_takeaways_state_what_a_crafted_result_set_holds():
+    # Two scenarios (potholes at 10 and 60 km/h, thesis Tables 6.5 and 6.6). Every number
+    # expected below is worked out by hand from these rows and the thesis's tables:
+    #   10 km/h: UNS VDV_v 4 (0.80 of passive's 5), σ_Fz 0.25 (0.833 of 0.3), e_c 900;
+    #            FRS VDV_v 4.5 (0.90), σ_Fz 0.31 (1.033), a_peak and VDV_ms 1.1 × passive
+    #   60 km/h: UNS VDV_v 4.5 (0.90), σ_Fz 0.33 (1.10), e_c 1200, a wheel in the air 30 %
+    #            (a major doubt); FRS VDV_v 4.6 (0.92), σ_Fz 0.29 (0.967)
+    # Thesis: UNS better than nominal in all four KPIs at 10 km/h and in all but σ_Fz at 60;
+    # FRS worse in all four at 10 and in all but σ_Fz at 60. So every finding is reproduced
+    # but FRS's VDV_v (lower here, higher in the thesis) at both speeds: 14 of 16 in all; the
+    # doubtful UNS run at 60 km/h takes its 4 findings out, all reproduced: 10 of 12.
+    rows = []
+    for speed, uns, frs in (
+        (10.0, dict(scale=0.8, vdv_v=4.0, sigma_fz=0.25), dict(vdv_v=4.5, sigma_fz=0.31)),
+        (60.0, dict(scale=0.9, vdv_v=4.5, sigma_fz=0.33, e_c=1200.0, liftoff_rl=0.3),
+         dict(vdv_v=4.6, sigma_fz=0.29)),
+    ):  # fmt: skip
+        rows += [_row("passive", speed_kmh=speed), _row("uns", speed_kmh=speed, **uns),
+                 _row("frs", 1.1, speed_kmh=speed, **frs)]  # fmt: skip
+    settings = CompareSettings(roads=["gerotek_potholes"], speeds=[10.0, 60.0],
+                               controllers=["passive", "uns", "frs"])  # fmt: skip
+    text = render_summary(rows, settings, StudyFacts(sim_steps=10, wall_time_s=1.0))
+    block = text.split("## Takeaways\n\n", 1)[1].split("\n\n", 1)[0]
+    assert block.splitlines() == [
+        "- UNS against passive: VDV_v −20 % to −10 % (lower on 2 of 2 scenarios), σ_Fz −17 %"
+        " to +10 % (lower on 1 of 2 scenarios); its peak force e_c 900 N to 1200 N.",
+        "- FRS against passive: VDV_v −10 % to −8 % (lower on 2 of 2 scenarios), σ_Fz −3 % to"
+        " +3 % (lower on 1 of 2 scenarios); its peak force e_c 900 N.",
+        "- Lowest VDV_v of the 2 scenarios: UNS on 2.",
+        "- Of the thesis's better/worse-than-passive findings, 10 of 12 are reproduced on runs"
+        " without a major doubt (14 of 16 on all runs).",
+        "- Furthest from the thesis: FRS's VDV_v, lower than passive on 2 of 2 scenarios here"
+        " and on 0 of 2 in the thesis (2 findings contradicted).",
+        "- 1 of 6 runs carries a major doubt (all at 60 km/h; a wheel in the air): their thesis"
+        " findings are counted apart.",
+    ]
+
+
+def test_with_seeds_a_law_is_lower_only_where_its_whole_interval_is():
+    from unsprung.study.ensemble import Interval
+    from unsprung.study.report.takeaways import law_sentence
+
+    # three scenarios: below 1 throughout, straddling 1, above 1 throughout
+    vdv = [Interval(0.8, 0.75, 0.85, 8), Interval(0.98, 0.9, 1.06, 8), Interval(1.1, 1.05, 1.15, 8)]
+    text = law_sentence("sh", "SH", {"vdv_v": vdv}, [400.0, 404.0])
+    assert text == (
+        "SH against passive: VDV_v −20 % to +10 % (lower on 1, higher on 1 of 3 scenarios at"
+        " 95 %); its peak force e_c 400 N."
+    )

@@ -24,6 +24,7 @@ import pytest
 
 from unsprung.car.simulate import simulate
 from unsprung.cli import main
+from unsprung.metrics.doubt import assess
 from unsprung.road.variant import RoadVariant
 from unsprung.study.sweep.batch import kpi_columns
 from unsprung.study.sweep.run import run_sweep
@@ -195,10 +196,15 @@ def test_a_table_is_not_overwritten_without_resume(tmp_path, capsys):
 # ----------------------------------------------------------------------------- the engine
 
 
-def test_two_by_two_sweep_on_a_local_cluster(tmp_path):
+def test_two_by_two_sweep_on_a_local_cluster(tmp_path, capsys):
     spec = _spec(tmp_path, 'controller = ["passive", "uns"]\nseed = [7, 8]', "batch_size = 2")
     sweep = read_sweep(spec)
-    result = run_sweep(sweep, tmp_path / "out", workers=2, progress=False)
+    result = run_sweep(sweep, tmp_path / "out", workers=2)
+    # progress off a terminal: lines from inside the batches as the workers report them
+    # (not only when a batch ends), then one per batch
+    lines = capsys.readouterr().err.splitlines()
+    assert any(" of all, 0/4 runs" in line for line in lines), lines
+    assert sum(" done (" in line for line in lines) == 2 and "4/4 runs" in lines[-1]
     rows = _table(tmp_path / "out")
     assert [(r["controller"], r["seed"], r["road_seed"]) for r in rows] == [
         ("passive", 7, 7),
@@ -214,6 +220,9 @@ def test_two_by_two_sweep_on_a_local_cluster(tmp_path):
     row = rows[3]
     for key in ("vdv_v", "a_peak", "sigma_fz", "e_c", "stop_hits"):
         assert row[key] == pytest.approx(alone[key], rel=1e-9), key
+    # every row carries its doubt, graded from its own run checks
+    for r in rows:
+        assert (r["doubt"], r["doubt_reasons"]) == (assess(r).level, assess(r).reasons_text)
     # another seed is another road: the KPIs differ
     assert rows[0]["vdv_v"] != rows[1]["vdv_v"]
     csv_lines = (tmp_path / "out" / "runs.csv").read_text().splitlines()

@@ -58,7 +58,9 @@ def test_a_run_result_is_its_kpis_csv_row():
     assert list(ok.row()) == list(CSV_COLUMNS) == list(ok)  # kpis.csv's order
     assert csv_text(["seed", "vdv_v"], [ok]) == "seed,vdv_v\n7,1.5\n"  # read by column
     assert ok["vdv_v"] == 1.5 and math.isnan(ok["a_peak"])  # a value the run lacks is NaN
-    assert ok.doubts == ["a wheel in the air 20 % of the time", "3 stop hits"]
+    assert ok.doubt.level == "major"
+    assert ok.doubt.reasons == ("liftoff_rl=0.2", "stop_hits=3")
+    assert ok["doubt"] == "major" and ok["doubt_reasons"] == "liftoff_rl=0.2; stop_hits=3"
     failed = RunResult.of_run(_Run({}, error="wheel fl off the ground"), seed=None)
     assert failed.status == "failed" and failed["error"] == "wheel fl off the ground"
     assert math.isnan(failed["vdv_v"]) and failed["wall_time_s"] == 2.5  # its time, no KPIs

@@ -33,6 +33,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import mujoco
+import numpy as np
 
 from unsprung.car.config import SOLVERS, SimConfig, check_speed
 from unsprung.car.plant import FullCarPlant, check_road_fits
@@ -79,7 +80,7 @@ def simulate_cases(
     cases: Sequence[Case],
     vehicle: str = "iwm",
     config: SimConfig | None = None,
-    progress: Callable[[float], None] | None = None,
+    progress: Callable[[float, int], None] | None = None,
     contact: str = "tangent",
     vehicle_params: dict | None = None,
 ) -> list[Run]:
@@ -90,7 +91,9 @@ def simulate_cases(
     scored section. With ``contact`` other than ``tangent`` every case must be on the same
     road (the road is then part of the model). A run that fails carries its
     :class:`SimulationError` in ``Run.error`` and the others go on. ``vehicle_params``
-    changes the car's parameters (:func:`unsprung.car.vehicle.car_spec`).
+    changes the car's parameters (:func:`unsprung.car.vehicle.car_spec`). ``progress(share,
+    car_steps)`` is called about 50 times with the batch's share done and its car-steps so
+    far (one physics step of one car each).
     """
     from unsprung.road import Road, load_road
 
@@ -144,7 +147,7 @@ def simulate_cases(
     plant.recorder = Recorder(plant, int(math.ceil(n_control / cfg.record_every)))
     plant.groups = groups
     loop_start = time.perf_counter()
-    run_closed_loop(plant, groups, n_control, progress)
+    run_closed_loop(plant, groups, n_control, _with_car_steps(progress, plant.n_control))
     loop_wall = time.perf_counter() - loop_start
     wall = time.perf_counter() - wall
     runs: list[Run | None] = [None] * len(cases)
@@ -197,7 +200,7 @@ def simulate_batch(
     controllers: Sequence[ControllerSpec],
     vehicle: str = "iwm",
     config: SimConfig | None = None,
-    progress: Callable[[float], None] | None = None,
+    progress: Callable[[float, int], None] | None = None,
     contact: str = "tangent",
 ) -> list[Run]:
     """Run one car per controller on ``road`` at ``speed_kmh``, in one batch.
@@ -217,10 +220,23 @@ def simulate(
     controller: ControllerSpec = "passive",
     vehicle: str = "iwm",
     config: SimConfig | None = None,
-    progress: Callable[[float], None] | None = None,
+    progress: Callable[[float, int], None] | None = None,
 ) -> Run:
     """Run one car; raise :class:`SimulationError` if it fails."""
     (run,) = simulate_batch(road, speed_kmh, [controller], vehicle, config, progress)
     if run.error is not None:
         raise run.error
     return run
+
+
+def _with_car_steps(progress, n_control: np.ndarray):
+    """The loop's ``progress(share)`` as ``progress(share, car_steps)``: each car counts its
+    steps until its own end (``n_control`` per car)."""
+    if progress is None:
+        return None
+    n_max = int(n_control.max())
+
+    def report(share: float) -> None:
+        progress(share, int(np.minimum(round(share * n_max), n_control).sum()))
+
+    return report

@@ -55,7 +55,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from unsprung.study.compare import CompareSettings, run_compare, terminal_progress
+    import sys
+
+    from unsprung.study.compare import CompareSettings, run_compare
 
     settings = CompareSettings(
         config=sim_config(args),
@@ -69,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         seeds=args.seeds,
         calibration=args.calibration,
     )
-    result = run_compare(settings, terminal_progress())
+    result = run_compare(settings, progress=sys.stderr)
     failed = [r for r in result.rows if r["status"] != "ok"]
     print(
         f"{len(result.rows)} runs ({len(failed)} failed) in {result.wall_time_s:.1f} s,"

@@ -60,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
     from unsprung.car.trace import write_trace_csv
     from unsprung.car.vehicle import car_spec
     from unsprung.fileio import require_parent_dir
+    from unsprung.metrics.doubt import assess
     from unsprung.metrics.quantities import unit
     from unsprung.road import load_road
     from unsprung.study.columns import KPI_KEYS, RUN_KEYS
@@ -72,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     progress = None
     if sys.stderr.isatty() and not args.json:
 
-        def progress(frac):
+        def progress(frac, car_steps):
             print(
                 f"\r{args.controller} on {road.name} at {args.speed:g} km/h: {frac:5.1%}",
                 end="",
@@ -85,19 +86,28 @@ def run(args: argparse.Namespace) -> int:
         print(file=sys.stderr)
     if args.trace:
         write_trace_csv(r.trace, args.trace)
+    doubt = assess(r.kpis)
     out = {
         "road": r.road,
         "speed_kmh": r.speed_kmh,
         "controller": r.controller,
         "vehicle": r.vehicle,
+        "doubt": doubt.level,
+        "doubt_reasons": doubt.reasons_text,
         **r.kpis,
     }
+    if doubt.reasons:  # on stderr, so that --json's stdout stays one object
+        print(
+            f"unsprung: warning: {doubt.level} doubt: {doubt.reasons_text}"
+            " (README: Metrics, Doubt)",
+            file=sys.stderr,
+        )
     if args.json:
         print(json.dumps(out))
         return 0
     # the comparison's KPI and run columns (one list to keep), then each wheel's lift-off
     liftoff = tuple(f"liftoff_{c}" for c in ("fl", "fr", "rl", "rr"))
-    keys = ("road", "speed_kmh", "controller", "vehicle", *KPI_KEYS, *RUN_KEYS, *liftoff)
+    keys = ("road", "speed_kmh", "controller", "vehicle", "doubt", *KPI_KEYS, *RUN_KEYS, *liftoff)
     for key in keys:
         value = out.get(key)
         text = f"{value:.4g}" if isinstance(value, float) else str(value)

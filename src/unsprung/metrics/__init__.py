@@ -7,5 +7,7 @@
 - :mod:`~unsprung.metrics.kpi`: VDV, MSDV, a_peak, σ_Fz (eq. 2.16), e_c (eq. 2.17),
   ``ride_comfort`` of a record and the frequency-domain index J (``performance_index``);
 - :mod:`~unsprung.metrics.records`: reading a vertical-acceleration record from CSV
-  (``read_record``), with the input checks of ``unsprung metrics``.
+  (``read_record``), with the input checks of ``unsprung metrics``;
+- :mod:`~unsprung.metrics.doubt`: how far a run's KPIs can be trusted, graded from its run
+  checks (``assess``).
 """

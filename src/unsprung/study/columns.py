@@ -10,6 +10,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 
 from unsprung.car.vehicle import CORNERS
+from unsprung.metrics.doubt import Doubt, assess
 from unsprung.metrics.quantities import KPIS, RUN_CHECKS
 
 #: The thesis's ride metrics, per wheel values and run checks: the keys of
@@ -27,16 +28,16 @@ CSV_COLUMNS = (
     "vehicle",
     "status",
     "error",
+    "doubt",
+    "doubt_reasons",
     *KPI_KEYS,
     *CORNER_KEYS,
     *RUN_KEYS,
 )
 #: Identity of a run within a study.
 IDENTITY = ("road", "seed", "speed_kmh", "controller", "vehicle")
-#: A run is physically doubtful (flagged, its findings counted apart) when a wheel is in the
-#: air more than this share of the scored time, a suspension stop is hit, or the actuator
-#: saturates: then the KPIs depend on what the linear thesis models leave out.
-LIFTOFF_DOUBT = 0.05
+#: The columns of a run's doubt (:mod:`unsprung.metrics.doubt`): its level and reasons.
+DOUBT_COLUMNS = ("doubt", "doubt_reasons")
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,9 +83,9 @@ class RunResult(Mapping):
         return "ok" if self.ok else "failed"
 
     @property
-    def doubts(self) -> list[str]:
-        """Why the run is physically doubtful (empty when it is not): :func:`doubts`."""
-        return doubts(self)
+    def doubt(self) -> Doubt:
+        """How far the run's KPIs can be trusted: :func:`unsprung.metrics.doubt.assess`."""
+        return assess(self.values)
 
     def row(self) -> dict:
         """The plain row: identity, status, error, then every value (``kpis.csv``'s order)."""
@@ -93,6 +94,10 @@ class RunResult(Mapping):
     def __getitem__(self, key: str):
         if key in IDENTITY or key in ("status", "error"):
             return getattr(self, key)
+        if key == "doubt":
+            return self.doubt.level
+        if key == "doubt_reasons":
+            return self.doubt.reasons_text
         return self.values[key]
 
     def __iter__(self) -> Iterator[str]:
@@ -150,18 +155,10 @@ class StudyFacts:
         }
 
 
-def doubts(row: Mapping) -> list[str]:
-    """Why a run (or the seed mean of runs) is physically doubtful; empty when it is not."""
-    out = []
-    shares = (row.get(f"liftoff_{w}", 0.0) for w in CORNERS)
-    lift = max((x for x in shares if math.isfinite(x)), default=0.0)  # a NaN is no share
-    if lift > LIFTOFF_DOUBT:
-        out.append(f"a wheel in the air {100 * lift:.0f} % of the time")
-    if row.get("stop_hits", 0) > 0:
-        out.append(f"{row['stop_hits']:g} stop hits")
-    if row.get("saturation", 0.0) > 0:
-        out.append(f"actuator saturated {100 * row['saturation']:.1f} % of the time")
-    return out
+def doubt_of(row: Mapping) -> Doubt:
+    """The doubt of a row: a :class:`RunResult`'s own, else assessed from the row's values (a
+    seed mean, a row read back from ``kpis.csv``)."""
+    return row.doubt if isinstance(row, RunResult) else assess(row)
 
 
 #: Values of a row that are not physics: how long a run took.

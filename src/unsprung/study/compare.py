@@ -14,13 +14,15 @@ others go on.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
-import sys
 import time
-from collections.abc import Callable, Sequence
+import uuid
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
+from typing import TextIO
 
 from unsprung.car.plant import check_road_fits
 from unsprung.car.simulate import Case, SimConfig, check_speed, simulate_cases
@@ -31,11 +33,18 @@ from unsprung.fileio import ensure_dir, write_bytes, write_json, write_text
 from unsprung.road.variant import RoadVariant, built
 from unsprung.study.calibration import calibration
 from unsprung.study.columns import CSV_COLUMNS, ROW_KEYS, RunResult, StudyFacts
+from unsprung.study.progress import StudyProgress
 from unsprung.study.provenance import versions
 from unsprung.study.report.figures import signals_png
 from unsprung.study.report.signals import run_signals
+from unsprung.study.sweep.engine import (
+    PROGRESS_TOPIC,
+    cluster,
+    progress_events,
+    run_tasks,
+    worker_reporter,
+)
 from unsprung.study.sweep.engine import Task as EngineTask
-from unsprung.study.sweep.engine import cluster, run_tasks
 from unsprung.study.thesis import DEFAULT_CONTROLLERS, DEFAULT_ROADS, DEFAULT_SPEEDS
 from unsprung.tables import csv_text
 
@@ -255,14 +264,13 @@ def _ordered(rows: list[RunResult], roads: list, settings: CompareSettings) -> l
     return sorted(rows, key=key)
 
 
-def run_compare(
-    settings: CompareSettings, progress: Callable[[str, float], None] | None = None
-) -> CompareResult:
+def run_compare(settings: CompareSettings, progress: TextIO | None = None) -> CompareResult:
     """Run the comparison and write its outputs (see the module docstring).
 
     Batches run on ``settings.jobs`` single-threaded Dask workers (each writes its runs'
-    recordings); the tables are rewritten whenever a batch completes. ``progress(label,
-    fraction)`` is called as the work goes on.
+    recordings); the tables are rewritten whenever a batch completes. With ``progress`` (a
+    stream, e.g. ``sys.stderr``) a first line says what runs, then the runs done, car-steps
+    per second and an ETA follow the batches as they run (:class:`StudyProgress`).
     """
     # laws by their registered names (UNS is uns), so every table keys on one spelling
     names = [canonical_law_name(c) if isinstance(c, str) else c for c in settings.controllers]
@@ -274,16 +282,22 @@ def run_compare(
     realisations = road_runs(settings)
     lengths = {str(name): road.length_m for name, road in zip(settings.roads, roads, strict=True)}
     tasks = plan_tasks(realisations, lengths, settings.speeds, jobs)
+    n_runs = len(realisations) * len(settings.controllers) * len(settings.speeds)
+    bar = None
+    if progress is not None:
+        bar = StudyProgress(n_runs, {i: t.cost for i, t in enumerate(tasks)}, progress)
+        bar.start(
+            f"compare: {n_runs} runs in {len(tasks)} batches on {jobs} worker"
+            f"{'s' if jobs > 1 else ''}; the first progress arrives as the batches start"
+        )
     # in this process the roads validated above serve the files' own seeds
     loaded = {RoadVariant(str(n)): r for n, r in zip(settings.roads, roads, strict=True)}
-    total = sum(t.cost for t in tasks)
     rows: list[RunResult] = []
     facts = StudyFacts(
         jobs=jobs, seeds=settings.seeds, calibration=calibration(settings.calibration), car=car,
         versions=versions(),
     )  # fmt: skip
     t0 = time.perf_counter()
-    done = 0.0
 
     # rows a case (road, speed) has when all its seeds and controllers are in
     expected: dict = {}
@@ -293,8 +307,7 @@ def run_compare(
             expected[key] = expected.get(key, 0) + len(settings.controllers)
     merged = {"tasks": 0}
 
-    def merge(task, result):
-        nonlocal done
+    def merge(i, task, result):
         task_rows, steps, crossovers, signal_pngs = result
         for (road, speed), png in signal_pngs.items():
             write_bytes(out / f"fig_{road}_{speed:g}_signals.png", png)
@@ -310,40 +323,57 @@ def run_compare(
         complete = {c for c in touched if count[c] >= expected.get(c, 0)}
         last = merged["tasks"] == len(tasks)
         _write_tables(settings, rows, facts, complete, overview=last)
-        done += task.cost
-        if progress:
-            progress(f"{_task_label(task)} done", done / total)
+        if bar:
+            bar.finished(i, _task_label(task), len(task_rows), steps)
+
+    def running(i, share, car_steps):
+        if bar:
+            bar.batch(i, _task_label(tasks[i]), share, car_steps)
 
     cal = facts.calibration
     vehicle = (settings.vehicle, cal.get("vehicle") or None)
     config = replace(settings.config, tyre=cal["tyre"]) if "tyre" in cal else settings.config
     args = (settings.controllers, vehicle, config, runs_dir)
-    if jobs == 1:
-        for task in tasks:
-
-            def report(frac, task=task):
-                if progress:
-                    progress(_task_label(task), (done + frac * task.cost) / total)
-
-            merge(task, run_task(task, *args, progress=report, loaded=loaded))
-    else:
-        # one MuJoCo thread per worker process: the workers are the parallelism
-        config = replace(config, nthread=1)
-        engine_tasks = [
-            EngineTask(run_task, (task, settings.controllers, vehicle, config, runs_dir),
-                       _task_label(task), task.cost)
-            for task in tasks
-        ]  # fmt: skip
-        by_id = {id(t): task for t, task in zip(engine_tasks, tasks, strict=True)}
-        with cluster(workers=jobs) as client:
-            lost = run_tasks(client, engine_tasks, lambda t, result: merge(by_id[id(t)], result))
-        if lost:
-            task, exc = lost[0]
-            raise RuntimeError(f"{task.label}: {type(exc).__name__}: {exc}")
+    try:
+        if jobs == 1:
+            for i, task in enumerate(tasks):
+                report = functools.partial(running, i)
+                merge(i, task, run_task(task, *args, progress=report, loaded=loaded))
+        else:
+            _run_on_workers(tasks, args, config, jobs, merge, running)
+    finally:
+        if bar:
+            bar.close()
     files = {p.name: p.stat().st_size for p in sorted(out.glob("*")) if p.is_file()}
     if runs_dir is not None:
         files.update({f"runs/{p.name}": p.stat().st_size for p in sorted(runs_dir.glob("*.rrd"))})
     return CompareResult(rows, out, time.perf_counter() - t0, facts.sim_steps, files)
+
+
+def _run_on_workers(tasks, args, config, jobs, merge, running) -> None:
+    """The batches on ``jobs`` worker processes, each reporting its progress as it runs."""
+    # one MuJoCo thread per worker process: the workers are the parallelism
+    controllers, vehicle, _, runs_dir = args
+    config = replace(config, nthread=1)
+    topic = f"{PROGRESS_TOPIC}-{uuid.uuid4().hex}"
+    engine_tasks = [
+        EngineTask(run_reported_task, (topic, i, task, controllers, vehicle, config, runs_dir),
+                   _task_label(task), task.cost)
+        for i, task in enumerate(tasks)
+    ]  # fmt: skip
+    index = {id(t): i for i, t in enumerate(engine_tasks)}
+    with cluster(workers=jobs) as client, progress_events(client, topic, running):
+        lost = run_tasks(
+            client, engine_tasks, lambda t, result: merge(index[id(t)], tasks[index[id(t)]], result)
+        )
+    if lost:
+        task, exc = lost[0]
+        raise RuntimeError(f"{task.label}: {type(exc).__name__}: {exc}")
+
+
+def run_reported_task(topic: str, key: int, task: Task, *args):
+    """:func:`run_task` in a Dask worker, its progress sent on ``topic`` as ``key``."""
+    return run_task(task, *args, progress=worker_reporter(topic, key))
 
 
 def _task_label(task: Task) -> str:
@@ -362,20 +392,3 @@ def _record(run, road, runs_dir: Path) -> None:
 
     name = f"{run.road}_{run.speed_kmh:g}_{run.controller}.rrd"
     write_recording(run, road, runs_dir / name)
-
-
-def terminal_progress(stream=None) -> Callable[[str, float], None]:
-    """A progress bar on a terminal, plain lines otherwise (default ``sys.stderr``)."""
-    stream = stream or sys.stderr
-    tty = stream.isatty()
-
-    def show(label: str, frac: float) -> None:
-        if tty:
-            bar = "#" * int(30 * frac)
-            print(f"\r{label:52s} [{bar:30s}] {frac:6.1%}", end="", file=stream, flush=True)
-            if label.endswith("done"):
-                print(file=stream, flush=True)
-        elif label.endswith("done"):  # a line per batch, whatever its label
-            print(f"{label} ({frac:.0%} of all)", file=stream, flush=True)
-
-    return show

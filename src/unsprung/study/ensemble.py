@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from unsprung.metrics.doubt import assess
+
 REPRODUCED, CONTRADICTED, UNDECIDED = "reproduced", "contradicted", "undecided"
 
 
@@ -104,5 +106,8 @@ def seed_means(rows: list[dict], keys) -> list[dict]:
         if failed:
             row["status"], row["error"] = failed[0]["status"], failed[0]["error"]
         row["n_seeds"] = len(ok)
+        if "doubt" in row:  # the mean's own doubt, not the first seed's
+            d = assess(row)
+            row["doubt"], row["doubt_reasons"] = d.level, d.reasons_text
         out.append(row)
     return out

@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from unsprung.fileio import write_bytes
-from unsprung.study.columns import doubts
+from unsprung.metrics.doubt import ratio_doubt, worst
+from unsprung.study.columns import doubt_of
 from unsprung.study.ensemble import run_ok
 from unsprung.study.report.style import PASSIVE_COLOUR, law_colour, png_bytes, pyplot
 from unsprung.study.report.summary import (
@@ -88,7 +89,8 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
     x = np.arange(len(FINDING_KEYS))
     for i, c in enumerate(controllers):
         pos = x - 0.4 + width * (i + 0.5)
-        mark = " ⚠" if doubts(group[c]) else ""
+        mark = ratio_doubt(group[c], passive).mark  # a ratio inherits passive's doubt
+        mark = f" {mark}" if mark else ""
         ax.bar(pos, [group[c][k] / passive[k] for k in FINDING_KEYS], width,
                label=display_name(c) + mark, color=law_colour(i))  # fmt: skip
         label = CONTROLLER_ROW.get(c)
@@ -103,10 +105,8 @@ def figure_png(road: str, speed: float, group: dict[str, dict]) -> bytes | None:
     ax.set_xticks(x, [f"{NAMES[k]} / passive" for k in FINDING_KEYS])
     ax.set_ylabel("ratio to passive (–)")
     title = f"{road}, {speed:g} km/h" + (f" (thesis Fig./Table {thesis[0]})" if thesis else "")
-    ax.set_title(
-        title
-        + ("; ⚠ physically doubtful" if any(doubts(r) for r in group.values() if run_ok(r)) else "")
-    )
+    doubt = worst(*(doubt_of(r) for r in group.values() if run_ok(r)))
+    ax.set_title(title + (f"; {doubt.mark} {doubt.level} doubt" if doubt.mark else ""))
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.grid(axis="y", alpha=0.3)
     names = ["passive", *controllers]

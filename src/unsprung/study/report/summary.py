@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import math
 
-from unsprung.study.columns import LIFTOFF_DOUBT, RunResult, StudyFacts, doubts
+from unsprung.metrics.doubt import MAJOR, MINOR, ratio_doubt
+from unsprung.study.columns import RunResult, StudyFacts, doubt_of
 from unsprung.study.ensemble import (
     REPRODUCED,
     UNDECIDED,
@@ -23,6 +24,7 @@ from unsprung.study.ensemble import (
     verdict,
 )
 from unsprung.study.report.discussion import discussion
+from unsprung.study.report.takeaways import takeaways
 from unsprung.study.thesis import COLUMNS, CONTROLLER_ROW, ROW_CONTROLLER, ROWS, full_car_table
 from unsprung.tables import markdown_table
 
@@ -37,6 +39,13 @@ LABELS = {
 }
 #: The KPIs' names alone (ratios, findings).
 NAMES = {"a_peak": "a_peak", "vdv_v": "VDV_v", "vdv_ms": "VDV_ms", "sigma_fz": "σ_Fz", "e_c": "e_c"}
+#: The marks' key, and the thresholds in brief (unsprung.metrics.doubt has the table).
+DOUBT_KEY = "⚠ major doubt, † minor doubt"
+DOUBT_RULES = (
+    "major: a wheel in the air over 5 % of the scored time, 3 or more stop hits or the"
+    " actuator at its limit over 2 % of the time; minor: a wheel in the air over 0.5 %, one or"
+    " two stop hits, any saturation or rim bottoming"
+)
 #: What a model is called in the tables: the thesis's label for its four laws, "passive" for
 #: its nominal car (one name throughout), the registry name for the others.
 DISPLAY = {"Nominal": "passive", "FRS": "FRS", "STFT": "STFT", "SH": "SH", "UNS": "UNS"}
@@ -54,8 +63,11 @@ def display_name(controller: str) -> str:
     return DISPLAY[label] if label else controller
 
 
-def _flagged(controller: str, row: dict) -> str:
-    return display_name(controller) + (" ⚠" if doubts(row) else "")
+def _flagged(controller: str, row: dict, passive: dict | None = None) -> str:
+    """The model's name with its run's doubt mark (⚠ major, † minor); with ``passive``, the
+    mark of a ratio to the passive run, which inherits that run's doubt."""
+    doubt = ratio_doubt(row, passive) if passive is not None else doubt_of(row)
+    return display_name(controller) + (f" {doubt.mark}" if doubt.mark else "")
 
 
 def ours_table(group: dict[str, dict]) -> dict[str, tuple]:
@@ -146,7 +158,7 @@ def _section(
     title = f"thesis Table {thesis[0]} in italics" if thesis else "no thesis table here"
     seeds = " (means over seeds)" if n_seeds > 1 else ""
     lines += [
-        f"Absolute values{seeds} ({title}; ⚠: physically doubtful, see the checks below):",
+        f"Absolute values{seeds} ({title}; {DOUBT_KEY}, see the checks below):",
         "",
         markdown_table(["model", *(LABELS[k] for k in COLUMNS)], rows),
         "",
@@ -160,7 +172,7 @@ def _section(
     for f in found:
         f.update(road=road, speed_kmh=speed)
         runs = (group["passive"], group[ROW_CONTROLLER[f["controller"]]])
-        f["doubtful"] = any(doubts(r) for r in runs)
+        f["doubtful"] = any(doubt_of(r).major for r in runs)
     if found:
         lines.append(f"Thesis findings (better/worse than passive): {_counts(found)}.")
         for kind in ("contradicted", UNDECIDED):
@@ -185,7 +197,7 @@ def _normalised_table(group, ran, thesis, ratios) -> list[str]:
             _fmt_interval(spread[k]) if k in spread else _fmt(group[c][k] / passive[k])
             for k in FINDING_KEYS
         ]
-        rows.append([_flagged(c, group[c]), *cells])
+        rows.append([_flagged(c, group[c], passive), *cells])
         if thesis and c in CONTROLLER_ROW:
             t = thesis[1]
             ratio = [
@@ -195,7 +207,8 @@ def _normalised_table(group, ran, thesis, ratios) -> list[str]:
             rows.append([f"*{display_name(c)} (thesis)*", *map(_fmt, ratio)])
     how = " (mean of the paired ratios [95 % interval] over seeds)" if ratios else ""
     return [
-        f"Relative to the passive car{how}:",
+        f"Relative to the passive car{how}; a ratio's mark is the worse of its run's and the"
+        " passive run's doubt:",
         "",
         markdown_table(["model", *(f"{NAMES[k]} / passive (–)" for k in FINDING_KEYS)], rows),
         "",
@@ -243,16 +256,16 @@ def _physical_checks(group: dict[str, dict]) -> list[str]:
         modes = f"{100 * r.get('sh_share', 0):.0f} / {100 * r.get('uns_share', 0):.0f}"
         rows.append(
             [c, *liftoff, str(r["stop_hits"]), f"{1e3 * r['overtravel_max_m']:.1f}",
-             f"{100 * r['saturation']:.1f}", modes, "; ".join(doubts(r)) or "no"]
+             f"{100 * r['saturation']:.1f}", modes, doubt_of(r).describe()]
         )  # fmt: skip
     if not rows:
         return []
     headers = ["model", *(f"lift-off {w} (%)" for w in ("fl", "fr", "rl", "rr"))]
-    headers += ["stop hits", "overtravel (mm)", "saturation (%)", "in SH / UNS (%)", "doubtful"]
+    headers += ["stop hits", "overtravel (mm)", "saturation (%)", "in SH / UNS (%)", "doubt"]
     return [
         "Wheels in the air (share of the scored time), suspension stops, actuator limit, the"
-        " share of corner-time each law spends in Skyhook and in UNS; doubtful: a wheel in the"
-        f" air over {100 * LIFTOFF_DOUBT:.0f} % of the time, a stop hit or saturation:",
+        " share of corner-time each law spends in Skyhook and in UNS, and the run's doubt"
+        f" with its reasons ({DOUBT_RULES}):",
         "",
         markdown_table(headers, rows),
         "",
@@ -300,6 +313,12 @@ def render_summary(rows: list[RunResult], settings, facts: StudyFacts) -> str:
         f" {steps} simulation steps in {wall:.1f} s ({steps / wall if wall else 0:.0f} steps/s)."
         + _software(facts.versions),
         "",
+        "## Takeaways",
+        "",
+        *(f"- {sentence}" for sentence in takeaways(rows, found, display_name)),
+        "",
+        "## Findings and doubt",
+        "",
         "**Thesis findings**, each controller's better/worse than passive per KPI a_peak,"
         " VDV_v, VDV_ms, σ_Fz over the tables below"
         + (
@@ -331,13 +350,16 @@ def render_summary(rows: list[RunResult], settings, facts: StudyFacts) -> str:
 
 
 def _doubtful_lines(means: list[dict]) -> list[str]:
-    flagged = [r for r in means if run_ok(r) and doubts(r)]
-    if not flagged:
-        return ["No run is physically doubtful (lift-off, stop hits, saturation).", ""]
-    scen = dict.fromkeys(f"{r['road']} {r['speed_kmh']:g} km/h" for r in flagged)
-    return [
-        f"**Physically doubtful runs: {len(flagged)} of {sum(run_ok(r) for r in means)}** (⚠ in"
-        f" the tables: a wheel in the air over {100 * LIFTOFF_DOUBT:.0f} % of the time, a stop"
-        f" hit or saturation), on {', '.join(scen)}. Their findings are counted apart.",
-        "",
-    ]
+    ran = [r for r in means if run_ok(r)]
+    major = [r for r in ran if doubt_of(r).level == MAJOR]
+    minor = [r for r in ran if doubt_of(r).level == MINOR]
+    if not major and not minor:
+        return ["No run is physically doubtful (lift-off, stop hits, saturation, rim).", ""]
+    scen = dict.fromkeys(f"{r['road']} {r['speed_kmh']:g} km/h" for r in major)
+    text = (
+        f"**Physically doubtful runs: {len(major)} of {len(ran)} major, {len(minor)} minor**"
+        f" ({DOUBT_KEY}; {DOUBT_RULES})"
+    )
+    if major:
+        text += f". The major ones, on {', '.join(scen)}, have their findings counted apart"
+    return [text + ".", ""]

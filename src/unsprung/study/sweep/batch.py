@@ -14,7 +14,9 @@ from dataclasses import replace
 from pathlib import Path
 
 from unsprung.errors import InputError, SimulationError
+from unsprung.metrics.doubt import assess
 from unsprung.road.variant import built
+from unsprung.study.sweep.engine import worker_reporter
 
 
 def kpi_columns() -> tuple[str, ...]:
@@ -25,12 +27,17 @@ def kpi_columns() -> tuple[str, ...]:
 
 
 def run_batch(
-    runs: list[dict], spec_path: str | None = None, nthread: int | None = 1
+    runs: list[dict],
+    spec_path: str | None = None,
+    nthread: int | None = 1,
+    progress: tuple[str, int] | None = None,
 ) -> list[dict]:
     """Run ``runs`` (sharing vehicle, tyre, time step and speed) in one MuJoCo batch.
 
     ``spec_path`` is the sweep spec's file: relative road files are found beside it.
     ``nthread`` is MuJoCo's threads for the batch (one per worker process by default).
+    ``progress`` is ``(topic, key)``: in a Dask worker, the batch's progress is sent on
+    ``topic`` as it runs (:func:`unsprung.study.sweep.engine.worker_reporter`).
 
     Returns one row per run, in order: ``run_id``, the run's fields, ``road_seed`` (the
     seed the random layer was built with), ``status`` (``ok`` / ``failed``), ``error``,
@@ -57,8 +64,11 @@ def run_batch(
         live = [i for i in range(len(runs)) if i not in errors]
         cases = [Case(roads[i][1], runs[i]["speed_kmh"], controller_params(runs[i])) for i in live]
         params = vehicle_params(first)
+        report = worker_reporter(*progress) if progress else None
         results = (
-            simulate_cases(cases, first["vehicle"], cfg, vehicle_params=params) if cases else []
+            simulate_cases(cases, first["vehicle"], cfg, report, vehicle_params=params)
+            if cases
+            else []
         )
     except (InputError, SimulationError) as exc:
         return [_row(r, run_id(r), None, None, str(exc)) for r in runs]
@@ -123,6 +133,8 @@ def _row(run: dict, key: str, seed, kpis: dict | None, error: str | None) -> dic
     row["road_seed"] = seed
     row["status"] = "ok" if error is None else "failed"
     row["error"] = error or ""
+    doubt = assess(kpis or {})
+    row["doubt"], row["doubt_reasons"] = doubt.level, doubt.reasons_text
     for k in kpi_columns():
         row[k] = math.nan if kpis is None else kpis.get(k, math.nan)
     return row

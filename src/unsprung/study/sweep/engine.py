@@ -34,6 +34,11 @@ WORKER_ENV = {
 }
 
 
+#: The Dask event topic's prefix that tasks report their progress on (each study its own
+#: topic, so two studies on one scheduler do not hear each other).
+PROGRESS_TOPIC = "unsprung-progress"
+
+
 @dataclass(frozen=True)
 class Task:
     """A unit of work: ``fn(*args)``, a label for progress and a relative cost."""
@@ -145,3 +150,32 @@ def run_tasks(
         client.cancel(list(futures))
         raise
     return failed
+
+
+def worker_reporter(topic: str, key) -> Callable[[float, int], None] | None:
+    """In a Dask worker: ``progress(share, car_steps)`` that sends ``[key, share,
+    car_steps]`` on ``topic`` to the clients listening (:func:`progress_events`); None
+    outside a worker."""
+    from distributed import get_worker
+
+    try:
+        worker = get_worker()
+    except ValueError:  # not in a worker
+        return None
+
+    def report(share: float, car_steps: int) -> None:
+        worker.log_event(topic, [key, float(share), int(car_steps)])
+
+    return report
+
+
+@contextlib.contextmanager
+def progress_events(client, topic: str, on_progress: Callable) -> Iterator[None]:
+    """Call ``on_progress(key, share, car_steps)`` for each report on ``topic`` while inside
+    (on the client's event-loop thread: ``on_progress`` must be thread-safe)."""
+    client.subscribe_topic(topic, lambda event: on_progress(*event[1]))
+    try:
+        yield
+    finally:
+        with contextlib.suppress(Exception):  # the client may be closing
+            client.unsubscribe_topic(topic)

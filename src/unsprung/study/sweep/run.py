@@ -11,14 +11,22 @@ writes the same table as an uninterrupted one.
 from __future__ import annotations
 
 import platform
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from unsprung.errors import InputError
 from unsprung.fileio import ensure_dir, write_json
-from unsprung.study.progress import Progress
+from unsprung.study.columns import DOUBT_COLUMNS
+from unsprung.study.progress import StudyProgress
 from unsprung.study.sweep.batch import kpi_columns, run_batch
-from unsprung.study.sweep.engine import Task, cluster, run_tasks
+from unsprung.study.sweep.engine import (
+    PROGRESS_TOPIC,
+    Task,
+    cluster,
+    progress_events,
+    run_tasks,
+)
 from unsprung.study.sweep.spec import Sweep, plan_batches, road_variant, run_id
 from unsprung.study.sweep.table import PARQUET, RunTable
 
@@ -40,7 +48,7 @@ class SweepResult:
 def columns(sweep: Sweep) -> list[str]:
     """The table's columns: run id, every field of a run, then status and KPIs."""
     fields = list(sweep.runs[0])
-    return ["run_id", *fields, "road_seed", "status", "error", *kpi_columns()]
+    return ["run_id", *fields, "road_seed", "status", "error", *DOUBT_COLUMNS, *kpi_columns()]
 
 
 def _road_length(sweep: Sweep):
@@ -96,19 +104,31 @@ def run_sweep(
     batches = plan_batches(todo, sweep.batch_size, length)
     # relative road files are found beside the spec: the workers get its absolute path
     where = str(sweep.path.resolve())
-    tasks = [Task(run_batch, (list(b.runs), where), _label(b.runs), b.cost) for b in batches]
-    bar = Progress(len(todo), "runs") if progress else None
+    topic = f"{PROGRESS_TOPIC}-{uuid.uuid4().hex}"
+    tasks = [
+        Task(run_batch, (list(b.runs), where, 1, (topic, i)), _label(b.runs), b.cost)
+        for i, b in enumerate(batches)
+    ]
+    index = {id(t): i for i, t in enumerate(tasks)}
+    bar = None
+    if progress:
+        # (the command has announced the sweep: no first line here)
+        bar = StudyProgress(len(todo), {i: t.cost for i, t in enumerate(tasks)})
 
     def arrived(task: Task, rows: list[dict]) -> None:
         table.add(rows)
         table.write()
         result.ran += len(rows)
         if bar:
-            bar.update(len(rows), task.label)
+            bar.finished(index[id(task)], task.label, len(rows))
+
+    def running(i, share, car_steps):
+        if bar:
+            bar.batch(i, tasks[i].label, share, car_steps)
 
     try:
         # nothing is written before the cluster answers (an unreachable scheduler: one line)
-        with cluster(scheduler, workers) as client:
+        with cluster(scheduler, workers) as client, progress_events(client, topic, running):
             ensure_dir(out)
             _write_meta(sweep, out)
             lost = run_tasks(client, tasks, arrived)
