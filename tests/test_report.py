@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import html.parser
 import math
+import re
 
 import pytest
 
@@ -127,7 +128,7 @@ def test_report_html_is_one_page_with_every_figure_embedded(tmp_path, road):
     ]  # fmt: skip
     assert len(parser.src) == len(figures)
     assert all(s.startswith("data:image/png;base64,") for s in parser.src)  # offline
-    assert parser.tables >= 3 and "<h1>Full-car comparison</h1>" in page
+    assert parser.tables >= 3 and '<h1 id="full-car-comparison">Full-car comparison</h1>' in page
     assert not math.isnan(len(page))
 
 
@@ -149,11 +150,10 @@ def test_a_drawn_figure_leaves_nothing_behind_for_the_cycle_collector():
             "t": t,
             "a_z": rng.normal(size=t.size),
             "a_wv": rng.normal(size=t.size),
-            "pitch_rate": rng.normal(size=t.size),
-            "roll_rate": rng.normal(size=t.size),
-            "f": np.arange(1, 101) / 2.0,
+            "f": np.arange(0, 100) / 2.0,
             "psd_body": rng.random(100),
             "psd_hub": rng.random(100),
+            "modes_hz": {"body": (1.2, 1.3), "wheel hop": (10.5, 10.5)},
         }
         for law in ("passive", "sh")
     }
@@ -276,3 +276,95 @@ def test_with_seeds_a_law_is_lower_only_where_its_whole_interval_is():
         "SH against passive: VDV_v −20 % to +10 % (lower on 1, higher on 1 of 3 scenarios at"
         " 95 %); its peak force e_c 400 N."
     )
+
+
+def _signals(laws):
+    import numpy as np
+
+    rng = np.random.default_rng(1)
+    t = np.arange(600) / 100.0
+    return {
+        law: {"t": t, "a_z": rng.normal(size=t.size), "a_wv": rng.normal(size=t.size),
+              "f": np.arange(0, 100) / 2.0, "psd_body": rng.random(100) + 0.1,
+              "psd_hub": rng.random(100) + 0.1,
+              "modes_hz": {"body": (1.2, 1.3), "wheel hop": (10.5, 10.5)}}
+        for law in laws
+    }  # fmt: skip
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures the report functions draw, kept (instead of their PNG bytes)."""
+    from unsprung.study.report import figures
+
+    kept = []
+
+    def keep(fig):
+        fig.canvas.draw()  # lay it out as it would be saved
+        kept.append(fig)
+        return b"\x89PNG"
+
+    monkeypatch.setattr(figures, "_png", keep)
+    return kept
+
+
+def _texts(fig):
+    from matplotlib.text import Text
+
+    return [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+
+
+def test_every_figures_text_is_legible_at_the_reports_width(drawn):
+    # report.html shows each figure REPORT_WIDTH_PX wide (its body's max-width): a figure
+    # W inches wide at any dpi is scaled to that, so text of s pt shows s/72·1200/W px.
+    # Every piece of text, tick labels and heat-map numbers included, must show ≥ 10 px —
+    # with nine laws too (the overview's panels then narrowest).
+    from unsprung.study.report.figures import figure_png, overview_png, signals_png
+
+    laws = ["sh", "uns", "frs", "stft", "gh", "lqr", "h2", "frs-qc", "uns-lqr"]
+    group = {"passive": _row("passive"), **{c: _row(c, 0.9) for c in laws[:4]}}
+    figure_png("gerotek_potholes", 10.0, group)
+    wide = {("gerotek_potholes", s): {"passive": _row("passive"),
+            **{c: _row(c, 0.9, speed_kmh=s) for c in laws}} for s in (10.0, 60.0)}  # fmt: skip
+    overview_png(wide)
+    signals_png("gerotek_potholes", 10.0, _signals(["passive", *laws[:4]]))
+    assert len(drawn) == 3
+    for fig in drawn:
+        width_in = fig.get_figwidth()
+        shown = [(t.get_text()[:20], t.get_fontsize() / 72 * 1200 / width_in) for t in _texts(fig)]
+        small = [(text, round(px, 1)) for text, px in shown if px < 10.0]
+        assert not small, f"{fig.get_suptitle() or 'figure'}: text under 10 px: {small[:5]}"
+
+
+def test_time_histories_are_small_multiples_and_spectra_log_with_the_modes(drawn):
+    from unsprung.study.report.figures import signals_png
+
+    signals_png("gerotek_potholes", 60.0, _signals(["passive", "sh", "uns", "frs"]))
+    (fig,) = drawn
+    history = [ax for ax in fig.axes if ax.get_xscale() == "linear" and ax.lines]
+    spectra = [ax for ax in fig.axes if "PSD" in ax.get_title()]
+    # one panel per law, each its own line over passive's: two lines, never five
+    assert len(history) == 3 and all(len(ax.lines) == 2 for ax in history)
+    assert {ax.texts[0].get_text() for ax in history} == {
+        "SH vs passive", "UNS vs passive", "FRS vs passive"}  # fmt: skip
+    assert len(spectra) == 2 and all(ax.get_xscale() == "log" for ax in spectra)
+    for ax in spectra:  # every law, and the two modes named with their frequencies
+        assert len(ax.lines) == 4
+        marks = " ".join(t.get_text() for t in ax.texts)
+        assert "body\n1.2–1.3 Hz" in marks and "wheel hop\n10.5 Hz" in marks
+
+
+def test_the_report_has_a_table_of_contents_whose_links_reach_their_sections(tmp_path):
+    from unsprung.study.report.html import to_html
+
+    rows = [_row("passive"), _row("sh", 0.9), _row("passive", speed_kmh=60.0),
+            _row("sh", 0.9, speed_kmh=60.0)]  # fmt: skip
+    settings = CompareSettings(roads=["gerotek_potholes"], speeds=[10.0, 60.0],
+                               controllers=["passive", "sh"])  # fmt: skip
+    text = render_summary(rows, settings, StudyFacts(sim_steps=10, wall_time_s=1.0))
+    toc = text.split("**Contents**\n\n", 1)[1].split("\n\n", 1)[0].splitlines()
+    assert "- gerotek_potholes: [10 km/h](#gerotek_potholes-10-kmh) · [60 km/h]" in toc[2]
+    page = to_html(text, tmp_path)
+    links = re.findall(r'<a href="#([^"]+)">', page)
+    ids = set(re.findall(r' id="([^"]+)"', page))
+    assert len(links) == 5 and set(links) <= ids, (links, ids)

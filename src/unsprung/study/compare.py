@@ -287,8 +287,8 @@ def run_compare(settings: CompareSettings, progress: TextIO | None = None) -> Co
     if progress is not None:
         bar = StudyProgress(n_runs, {i: t.cost for i, t in enumerate(tasks)}, progress)
         bar.start(
-            f"compare: {n_runs} runs in {len(tasks)} batches on {jobs} worker"
-            f"{'s' if jobs > 1 else ''}; the first progress arrives as the batches start"
+            f"compare: {_count(n_runs, 'run')} in {_count(len(tasks), 'batch')} on"
+            f" {_count(jobs, 'worker')}; the first progress arrives as the batches start"
         )
     # in this process the roads validated above serve the files' own seeds
     loaded = {RoadVariant(str(n)): r for n, r in zip(settings.roads, roads, strict=True)}
@@ -374,6 +374,11 @@ def _run_on_workers(tasks, args, config, jobs, merge, running) -> None:
 def run_reported_task(topic: str, key: int, task: Task, *args):
     """:func:`run_task` in a Dask worker, its progress sent on ``topic`` as ``key``."""
     return run_task(task, *args, progress=worker_reporter(topic, key))
+
+
+def _count(n: int, noun: str) -> str:
+    """``n`` and ``noun``, plural but for one (``1 batch``, ``2 batches``)."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}{'es' if noun.endswith('ch') else 's'}"
 
 
 def _task_label(task: Task) -> str:

@@ -22,7 +22,7 @@ from unsprung.fileio import write_bytes
 from unsprung.metrics.doubt import ratio_doubt, worst
 from unsprung.study.columns import doubt_of
 from unsprung.study.ensemble import run_ok
-from unsprung.study.report.style import PASSIVE_COLOUR, law_colour, png_bytes, pyplot
+from unsprung.study.report.style import PASSIVE_COLOUR, law_colour, png_bytes, pyplot, text_pt
 from unsprung.study.report.summary import (
     FINDING_KEYS,
     LABELS,
@@ -33,6 +33,8 @@ from unsprung.study.report.summary import (
 from unsprung.study.thesis import COLUMNS, CONTROLLER_ROW, full_car_table
 
 DPI = 150
+#: The spectra's frequency ticks, Hz (plain numbers, not powers of ten).
+FREQUENCY_TICKS_HZ = (0.5, 1, 2, 5, 10, 20, 50)
 
 
 def _collected(draw):
@@ -138,10 +140,21 @@ def overview_png(groups: dict) -> bytes | None:
     if not scenarios or not controllers:
         return None
     plt = pyplot()
-    size = (4 + 4.4 * len(controllers), 3 + 0.9 * len(scenarios))
-    fig, axes = plt.subplots(2, 4, figsize=size, squeeze=False, layout="constrained")
+    # a row per KPI, ours beside the thesis's: the panels stay wide enough for any number
+    # of laws at the report's width, and the text at least MIN_TEXT_PX high there
+    width = 12.0
+    font = text_pt(width)
+    size = (width, 1.3 + len(FINDING_KEYS) * (0.62 + 0.27 * len(scenarios)))
+    fig, axes = plt.subplots(len(FINDING_KEYS), 2, figsize=size, squeeze=False,
+                             layout="constrained")  # fmt: skip
     norm = _norm()
     image = None
+    # a scenario with a run of major doubt is marked (its ratios inherit the passive run's)
+    marks = [worst(*(doubt_of(r) for r in groups[s].values() if run_ok(r))).mark for s in scenarios]
+    ticks = [
+        f"{r.removeprefix('gerotek_')} {v:g} {m}".rstrip()
+        for (r, v), m in zip(scenarios, marks, strict=True)
+    ]
     for j, k in enumerate(FINDING_KEYS):
         ours = np.full((len(scenarios), len(controllers)), np.nan)
         theirs = np.full_like(ours, np.nan)
@@ -154,26 +167,24 @@ def overview_png(groups: dict) -> bytes | None:
                 if t and c in CONTROLLER_ROW:
                     i = COLUMNS.index(k)
                     theirs[a, b] = t[1][CONTROLLER_ROW[c]][i] / t[1]["Nominal"][i]
-        for row, (data, who) in enumerate(((ours, "ours"), (theirs, "thesis"))):
-            ax = axes[row, j]
+        for col, (data, who) in enumerate(((ours, "ours"), (theirs, "thesis"))):
+            ax = axes[j, col]
             image = ax.imshow(data, cmap="RdBu_r", norm=norm, aspect="auto")
             for (a, b), v in np.ndenumerate(data):
                 if math.isfinite(v):
-                    ax.text(b, a, f"{v:.2f}", ha="center", va="center", fontsize=7)
-            ax.set_title(f"{NAMES[k]} / passive, {who}", fontsize=9)
-            ax.set_xticks(
-                range(len(controllers)),
-                [display_name(c) for c in controllers],
-                rotation=60,
-                fontsize=7,
-            )
-            ticks = [f"{r.removeprefix('gerotek_')} {v:g}" for r, v in scenarios]
-            ax.set_yticks(range(len(scenarios)), ticks if j == 0 else [], fontsize=7)
-    bar = fig.colorbar(image, ax=axes, shrink=0.6, label="ratio to passive (–): blue better")
+                    ax.text(b, a, f"{v:.2f}", ha="center", va="center", fontsize=font)
+            ax.set_title(f"{NAMES[k]} / passive, {who}", fontsize=font + 1)
+            ax.set_xticks(range(len(controllers)), [display_name(c) for c in controllers],
+                          fontsize=font)  # fmt: skip
+            ax.set_yticks(range(len(scenarios)), ticks if col == 0 else [], fontsize=font)
+    bar = fig.colorbar(image, ax=axes, shrink=0.5, aspect=40)
+    bar.set_label("ratio to passive (–): blue better", fontsize=font)
     ticks = [0.5, 0.7, 1.0, 1.4, 2.0]
     bar.set_ticks(ticks, labels=[f"{t:g}" for t in ticks])
+    bar.ax.tick_params(labelsize=font)
     bar.minorticks_off()
-    fig.suptitle("Every case: each controller's KPIs relative to the passive car")
+    fig.suptitle("Every case: each controller's KPIs relative to the passive car",
+                 fontsize=font + 2)  # fmt: skip
     return _png(fig)
 
 
@@ -187,9 +198,10 @@ def _norm():
 def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
     """Time histories and spectra of one road and speed, every controller (first seed).
 
-    Top: the Wv-weighted CoG acceleration over the scored section, and the body's pitch and
-    roll rates. Bottom: the PSDs of the CoG and of the unsprung acceleration, with the Wv
-    weighting's magnitude on the right axis of the first.
+    Left: one small panel per law, its Wv-weighted CoG acceleration over the scored section
+    against passive's (grey), all on the same axes. Right: the PSDs of the CoG and of the
+    unsprung acceleration on log-log axes, every law, the body and wheel-hop frequencies
+    marked, with the Wv weighting's magnitude on the right axis of the first.
     """
     from unsprung.metrics.weighting import get_weighting
 
@@ -197,42 +209,68 @@ def signals_png(road: str, speed: float, signals: dict) -> bytes | None:
     if not shown:
         return None
     plt = pyplot()
-    # fixed margins, as figure_png's (a constrained layout drew it once more); the legend
-    # goes below the panels
-    fig, axes = plt.subplots(2, 2, figsize=(12, 7.5))
-    fig.subplots_adjust(left=0.065, right=0.955, top=0.92, bottom=0.13, hspace=0.36, wspace=0.3)
-    for i, (c, s) in enumerate(shown.items()):
-        colour = (
-            PASSIVE_COLOUR if c == "passive" else law_colour(i - 1 if "passive" in shown else i)
-        )
-        name = display_name(c)
-        axes[0, 0].plot(s["t"], s["a_wv"], color=colour, lw=0.7, label=name)
-        axes[0, 1].plot(s["t"], s["pitch_rate"], color=colour, lw=0.7, label=f"{name} pitch")
-        axes[0, 1].plot(s["t"], s["roll_rate"], color=colour, lw=0.7, ls=":", label=f"{name} roll")
-        axes[1, 0].semilogy(s["f"], s["psd_body"], color=colour, lw=0.9, label=name)
-        axes[1, 1].semilogy(s["f"], s["psd_hub"], color=colour, lw=0.9, label=name)
-    f = next(iter(shown.values()))["f"]
-    twin = axes[1, 0].twinx()
-    twin.plot(f, get_weighting("wv").magnitude(np.maximum(f, 1e-3)), "k--", lw=0.8)
-    twin.set_ylabel("|Wv| (–), dashed")
-    titles = [
-        ("Wv-weighted CoG acceleration", "time in the scored section (s)", "a_wv (m/s²)"),
-        ("body pitch (solid) and roll (dotted) rate", "time in the scored section (s)",
-         "rate (deg/s)"),
-        ("PSD of the CoG acceleration", "frequency (Hz)", "PSD ((m/s²)²/Hz)"),
-        ("PSD of the unsprung acceleration (mean of the corners)", "frequency (Hz)",
-         "PSD ((m/s²)²/Hz)"),
-    ]  # fmt: skip
-    for ax, (title, xlabel, ylabel) in zip(axes.flat, titles, strict=True):
-        ax.set_title(title, fontsize=10)
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel(ylabel)
+    laws = [c for c in shown if c != "passive"] or list(shown)
+    passive = shown.get("passive")
+    width = 12.0
+    font = text_pt(width)
+    fig = plt.figure(figsize=(width, max(6.5, 1.5 * len(laws) + 2.2)))
+    outer = fig.add_gridspec(1, 2, left=0.075, right=0.925, top=0.9, bottom=0.11, wspace=0.3)
+    grid = outer[0, 0].subgridspec(len(laws), 1, hspace=0.12)  # a row per law
+    right = outer[0, 1].subgridspec(2, 1, hspace=0.42)  # the two spectra
+    colours = {c: law_colour(i) for i, c in enumerate(c for c in shown if c != "passive")}
+    colours["passive"] = PASSIVE_COLOUR
+    first = None
+    for row, c in enumerate(laws):
+        ax = fig.add_subplot(grid[row, 0], sharex=first, sharey=first)
+        first = first or ax
+        s = shown[c]
+        if passive is not None and c != "passive":
+            ax.plot(passive["t"], passive["a_wv"], color=PASSIVE_COLOUR, lw=0.6, alpha=0.8)
+        ax.plot(s["t"], s["a_wv"], color=colours[c], lw=0.6)
+        ax.text(0.01, 0.95, display_name(c) + (" vs passive" if c != "passive" else ""),
+                transform=ax.transAxes, va="top", fontsize=font, weight="bold")  # fmt: skip
+        ax.tick_params(labelsize=font, labelbottom=row == len(laws) - 1)
         ax.grid(alpha=0.3)
-    # one legend for the four panels, outside them: nine laws do not fit inside one
-    handles, labels = axes[1, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=min(len(shown), 9), fontsize=8)
-    fig.suptitle(f"{road}, {speed:g} km/h: time histories and spectra (first road seed)")
+        if row == 0:
+            ax.set_title("Wv-weighted CoG acceleration (m/s²)", fontsize=font + 1)
+    ax.set_xlabel("time in the scored section (s)", fontsize=font)
+    body, hub = fig.add_subplot(right[0, 0]), fig.add_subplot(right[1, 0])
+    _spectrum(body, shown, colours, "psd_body", "CoG acceleration", font)
+    _spectrum(hub, shown, colours, "psd_hub", "unsprung acceleration (mean of the corners)", font)
+    twin = body.twinx()
+    f = next(iter(shown.values()))["f"]
+    twin.semilogx(f[f > 0], get_weighting("wv").magnitude(f[f > 0]), "k--", lw=0.8)
+    twin.set_ylabel("|Wv| (–), dashed", fontsize=font)
+    twin.tick_params(labelsize=font)
+    body.set_xticks(
+        FREQUENCY_TICKS_HZ, [f"{f:g}" for f in FREQUENCY_TICKS_HZ]
+    )  # the twin reset them
+    handles = [plt.Line2D([], [], color=colours[c], lw=2) for c in shown]
+    fig.legend(handles, [display_name(c) for c in shown], loc="lower center",
+               ncol=min(len(shown), 9), fontsize=font)  # fmt: skip
+    fig.suptitle(f"{road}, {speed:g} km/h: time histories and spectra (first road seed)",
+                 fontsize=font + 2)  # fmt: skip
     return _png(fig)
+
+
+def _spectrum(ax, shown: dict, colours: dict, key: str, what: str, font: float) -> None:
+    """One PSD panel on log-log axes, every law, the car's modes marked."""
+    for c, s in shown.items():
+        f = s["f"]
+        keep = f > 0  # the mean (0 Hz) has no place on a log axis
+        ax.loglog(f[keep], s[key][keep], color=colours[c], lw=0.9)
+    modes = next(iter(shown.values())).get("modes_hz", {})
+    for name, (low, high) in modes.items():
+        ax.axvspan(low * 0.98, high * 1.02, color="0.85", zorder=0)
+        span = f"{low:.1f}" if abs(high - low) < 0.05 else f"{low:.1f}–{high:.1f}"
+        ax.text(high * 1.05, 0.97, f"{name}\n{span} Hz", transform=ax.get_xaxis_transform(),
+                va="top", fontsize=font)  # fmt: skip
+    ax.set_xticks(FREQUENCY_TICKS_HZ, [f"{f:g}" for f in FREQUENCY_TICKS_HZ])
+    ax.set_title(f"PSD of the {what}", fontsize=font + 1)
+    ax.set_xlabel("frequency (Hz)", fontsize=font)
+    ax.set_ylabel("PSD ((m/s²)²/Hz)", fontsize=font)
+    ax.tick_params(labelsize=font, which="both")
+    ax.grid(alpha=0.3, which="both")
 
 
 def write_figures(

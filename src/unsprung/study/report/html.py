@@ -1,7 +1,8 @@
 """``report.html``: the comparison's ``summary.md`` as one self-contained HTML page.
 
 The summary is markdown of a small, known form — headings, pipe tables, bullet lists,
-paragraphs, ``![alt](file.png)`` lines, ``**bold**``, ``*italic*`` and ``code`` — so it is
+paragraphs, ``![alt](file.png)`` lines, ``[text](#anchor)`` links, ``**bold**``, ``*italic*``
+and ``code`` — so it is
 converted here rather than with a markdown library. Every image the summary names is
 embedded as a base64 ``data:`` URI, so the page reads offline and can be mailed alone; an
 image that is not there is left out with its caption.
@@ -27,11 +28,20 @@ code { background: #f4f4f4; padding: 0 0.2em; }
 """
 
 _IMAGE = re.compile(r"^!\[(?P<alt>[^\]]*)\]\((?P<src>[^)]+)\)$")
+_LINK = re.compile(r"\[([^\]]+)\]\((#[^)\s]+)\)")
+
+
+def anchor(heading: str) -> str:
+    """The anchor of a heading as GitHub makes it (so one link serves ``summary.md`` and
+    ``report.html``): lower case, punctuation dropped, spaces as hyphens."""
+    text = re.sub(r"[^\w\- ]", "", heading.strip().lower())
+    return text.replace(" ", "-")
 
 
 def _inline(text: str) -> str:
     text = html.escape(text, quote=False)
     text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
+    text = _LINK.sub(r'<a href="\2">\1</a>', text)
     text = re.sub(r"\*\*([^*]+)\*\*", r"<strong>\1</strong>", text)
     return re.sub(r"(?<![\w*])\*([^*]+)\*(?![\w*])", r"<em>\1</em>", text)
 
@@ -65,7 +75,8 @@ def to_html(markdown: str, base: Path, title: str = "unsprung comparison") -> st
         line = lines[i]
         if line.startswith("#"):
             level = len(line) - len(line.lstrip("#"))
-            out.append(f"<h{level}>{_inline(line[level:].strip())}</h{level}>")
+            heading = line[level:].strip()
+            out.append(f'<h{level} id="{anchor(heading)}">{_inline(heading)}</h{level}>')
         elif line.startswith("|"):
             j = i
             while j < len(lines) and lines[j].startswith("|"):

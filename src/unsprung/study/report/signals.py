@@ -7,11 +7,13 @@ the KPI rows:
 - over the scored section, at the resolution the figure draws them with
   (:data:`PLOT_COLUMNS` columns, :func:`pixel_columns`: each column's least and greatest
   value, so the peaks are kept): the CoG vertical acceleration, raw and Wv-weighted
-  (m/s²), and the body's pitch and roll rates (deg/s);
+  (m/s²);
 - the one-sided PSDs (Welch, 2 s Hann windows, 0.5 Hz bins — one window of the whole
   section if it is shorter —, up to 50 Hz) of the CoG
   acceleration and of the unsprung acceleration (mean over the four corners),
-  (m/s²)²/Hz.
+  (m/s²)²/Hz;
+- the car's body and wheel-hop frequencies (the corners' uncoupled quarter-car resonances,
+  thesis eq. 3.1: least and greatest over the corners), Hz, which the spectra mark.
 """
 
 from __future__ import annotations
@@ -42,23 +44,30 @@ def run_signals(run) -> dict | None:
         return None
     a_wv = apply_weighting(a_z, fs, "wv")
     t = tr.t[sl] - tr.t[sl][0]
-    rates = {
-        name: np.degrees(np.gradient(np.unwrap(angle[sl]), tr.dt))
-        for name, angle in (("pitch_rate", tr.pitch), ("roll_rate", tr.roll))
-    }
     nper = min(int(PSD_WINDOW_S * fs), a_z.size)  # a short section: one window, coarser bins
     f, psd_body = welch(a_z, fs, nperseg=nper)
     _, psd_hub = welch(tr.zu_ddot[sl], fs, nperseg=nper, axis=0)
     keep = f <= PSD_MAX_HZ
     # new arrays, not views: a view of the trace would keep the whole trace alive
-    t_cols, drawn = pixel_columns(t, {"a_z": a_z, "a_wv": a_wv, **rates}, PLOT_COLUMNS)
+    t_cols, drawn = pixel_columns(t, {"a_z": a_z, "a_wv": a_wv}, PLOT_COLUMNS)
     return {
         "t": t_cols,
         **drawn,
         "f": f[keep],
         "psd_body": psd_body[keep],
         "psd_hub": psd_hub[keep].mean(axis=1),
+        "modes_hz": mode_frequencies(run.info),
     }
+
+
+def mode_frequencies(info) -> dict[str, tuple[float, float]]:
+    """The body and wheel-hop frequencies of the car's corners (thesis eq. 3.1), Hz: the
+    least and the greatest over the corners of each."""
+    from unsprung.linear.quarter_car import resonances_hz
+
+    pairs = [resonances_hz(qc) for qc in info.quarter_cars()]
+    body, hop = zip(*pairs, strict=True)
+    return {"body": (min(body), max(body)), "wheel hop": (min(hop), max(hop))}
 
 
 def pixel_columns(t: np.ndarray, signals: dict, columns: int) -> tuple[np.ndarray, dict]:

@@ -13,6 +13,21 @@ import io
 #: so a ninth law is not drawn in passive's colour.
 LAW_COLOURS = tuple(f"C{i}" for i in range(10) if i != 7)
 PASSIVE_COLOUR = "0.4"
+#: The width report.html shows a figure at (its body's width), px, and the least height of
+#: a figure's text there, px: a figure W inches wide is scaled by REPORT_WIDTH_PX / (W·dpi).
+REPORT_WIDTH_PX = 1200
+MIN_TEXT_PX = 10.0
+
+
+def text_pt(width_in: float, px: float = MIN_TEXT_PX + 0.5) -> float:
+    """The font size (pt) that shows ``px`` pixels high in the report for a figure
+    ``width_in`` inches wide (the dpi cancels: pt·dpi/72 px drawn, scaled to the page)."""
+    return px * 72.0 * width_in / REPORT_WIDTH_PX
+
+
+def shown_px(fontsize_pt: float, width_in: float) -> float:
+    """How high text of ``fontsize_pt`` is in the report on a figure ``width_in`` wide, px."""
+    return fontsize_pt / 72.0 * REPORT_WIDTH_PX / width_in
 
 
 def law_colour(index: int) -> str:

@@ -346,7 +346,35 @@ def render_summary(rows: list[RunResult], settings, facts: StudyFacts) -> str:
                 + (" (a doubtful run)" if f.get("doubtful") else "")
             )
         head.append("")
-    return "\n".join(head + sections + discussion(means, settings, facts))
+    body = sections + discussion(means, settings, facts)
+    return "\n".join(head[:5] + contents(head + body) + head[5:] + body)
+
+
+def contents(lines: list[str]) -> list[str]:
+    """The table of contents of the summary's ``##`` sections, linked by their anchors: one
+    line per road with its speeds, one per other section."""
+    import re
+
+    from unsprung.study.report.html import anchor
+
+    roads: dict[str, list[str]] = {}
+    items: list[str] = []
+    for line in lines:
+        if not line.startswith("## "):
+            continue
+        heading = line[3:].strip()
+        link = f"[{{}}](#{anchor(heading)})"
+        case = re.match(r"(.+), (\S+ km/h)", heading)
+        if case:
+            if case[1] not in roads:
+                roads[case[1]] = []
+                items.append(case[1])
+            roads[case[1]].append(link.format(case[2]))
+        else:
+            items.append(link.format(heading))
+    out = [f"- {item}: " + " · ".join(roads[item]) if item in roads else f"- {item}"
+           for item in items]  # fmt: skip
+    return ["**Contents**", "", *out, ""]
 
 
 def _doubtful_lines(means: list[dict]) -> list[str]:
