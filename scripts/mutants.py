@@ -118,6 +118,8 @@ ENSEMBLE = "tests/test_ensemble.py"
 REPORT = "tests/test_report.py"
 SWEEP = "tests/test_sweep.py"
 VARIANT = "tests/test_road_variant.py"
+DOUBT = "tests/test_doubt.py"
+PROGRESS = "tests/test_progress.py"
 
 LAWS = "src/unsprung/control/laws.py"
 CONTROLLERS = "src/unsprung/control/controllers.py"
@@ -138,6 +140,9 @@ ENSEMBLE_PY = "src/unsprung/study/ensemble.py"
 REPORT_PY = "src/unsprung/study/report/summary.py"
 SWEEPSPEC_PY = "src/unsprung/study/sweep/spec.py"
 VARIANT_PY = "src/unsprung/road/variant.py"
+TAKEAWAYS_PY = "src/unsprung/study/report/takeaways.py"
+PROGRESS_PY = "src/unsprung/study/progress.py"
+FIGURES_PY = "src/unsprung/study/report/figures.py"
 
 MUTANTS: list[Mutant] = [
     # --- control laws, controllers, registry --------------------------------------------------
@@ -762,10 +767,10 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "report-doubt-front-wheels-only",
         "the lift-off check looks at the front wheels only (the rear ones lift first)",
-        "src/unsprung/study/columns.py",
-        'shares = (row.get(f"liftoff_{w}", 0.0) for w in CORNERS)',
-        'shares = (row.get(f"liftoff_{w}", 0.0) for w in CORNERS[:2])',
-        (REPORT,),
+        "src/unsprung/metrics/doubt.py",
+        'keys = [rule.key.format(wheel=w) for w in CORNERS] if',
+        'keys = [rule.key.format(wheel=w) for w in CORNERS[:2]] if',
+        (DOUBT,),
     ),
     Mutant(
         "sweep-c_a-not-passed",
@@ -912,8 +917,8 @@ MUTANTS: list[Mutant] = [
         "scenario-nominal-label",
         "the scripts' table calls passive by the thesis's label, Nominal",
         "src/unsprung/study/scenario.py",
-        'print(f"{DISPLAY.get(label, label):10s}" + "".join(cells))',
-        'print(f"{label:10s}" + "".join(cells))',
+        "name = DISPLAY.get(label, label)",
+        "name = label",
         (REPORT,),
     ),
     Mutant(
@@ -1121,11 +1126,11 @@ MUTANTS: list[Mutant] = [
     ),
     Mutant(
         "doubt-nan-share",
-        "a wheel's lift-off share that is NaN hides the others from the doubt check",
-        "src/unsprung/study/columns.py",
-        "lift = max((x for x in shares if math.isfinite(x)), default=0.0)",
-        "lift = max(shares)",
-        ("tests/test_tables.py",),
+        "a failed run's NaN lift-off share counts as a doubt",
+        "src/unsprung/metrics/doubt.py",
+        "if not v > rule.minor_above:  # NaN included",
+        "if v <= rule.minor_above:  # NaN included",
+        (DOUBT,),
     ),
     Mutant(
         "result-failed-without-time",
@@ -1225,6 +1230,166 @@ MUTANTS: list[Mutant] = [
         "slip_share_max=float(np.max(np.mean(np.abs(tr.slip[sl]) > SLIP_LIMIT, axis=0))),",
         "slip_share_max=float(np.mean(np.abs(tr.slip[sl]) > SLIP_LIMIT)),",
         (SIMULATE,),
+    ),
+    Mutant(
+        "doubt-liftoff-minor-at-major",
+        "a wheel in the air is no doubt at all until it is a major one (minor threshold 5 %)",
+        "src/unsprung/metrics/doubt.py",
+        '"liftoff_{wheel}", 0.005, 0.05,',
+        '"liftoff_{wheel}", 0.05, 0.05,',
+        (DOUBT,),
+    ),
+    Mutant(
+        "doubt-two-stop-hits-major",
+        "two stop hits make a major doubt (the threshold one lower)",
+        "src/unsprung/metrics/doubt.py",
+        'DoubtRule("stop_hits", 0.0, 2.0,',
+        'DoubtRule("stop_hits", 0.0, 1.0,',
+        (DOUBT,),
+    ),
+    Mutant(
+        "doubt-threshold-inclusive",
+        "a value at a threshold passes it (no stop hit is already a minor doubt)",
+        "src/unsprung/metrics/doubt.py",
+        "if not v > rule.minor_above:",
+        "if not v >= rule.minor_above:",
+        (DOUBT,),
+    ),
+    Mutant(
+        "doubt-ratio-not-inherited",
+        "a ratio to passive carries only the law's own doubt, not the passive run's",
+        "src/unsprung/metrics/doubt.py",
+        "return worst(own, inherited)",
+        "return own",
+        (DOUBT,),
+    ),
+    Mutant(
+        "doubt-seed-mean-first-seeds",
+        "a seed mean keeps its first seed's doubt instead of its own",
+        ENSEMBLE_PY,
+        'if "doubt" in row:  # the mean\'s own doubt',
+        "if False:  # the mean's own doubt",
+        (DOUBT,),
+    ),
+    Mutant(
+        "findings-apart-on-minor-doubt",
+        "a minor doubt sets a run's findings apart too (as any stop hit did)",
+        REPORT_PY,
+        'f["doubtful"] = any(doubt_of(r).major for r in runs)',
+        'f["doubtful"] = any(doubt_of(r).reasons for r in runs)',
+        (REPORT,),
+    ),
+    Mutant(
+        "run-warning-silent",
+        "run prints no warning for a doubtful run",
+        "src/unsprung/commands/run.py",
+        "    if doubt.reasons:  # on stderr",
+        "    if False:  # on stderr",
+        (CLI_METRICS,),
+    ),
+    Mutant(
+        "takeaway-seeds-lower-by-mean",
+        "with seeds a law counts as lower where its mean is, whatever its interval",
+        TAKEAWAYS_PY,
+        "lower = sum(iv.high < 1.0 for iv in ivs)",
+        "lower = sum(iv.mean < 1.0 for iv in ivs)",
+        (REPORT,),
+    ),
+    Mutant(
+        "takeaway-percent-of-ratio",
+        "a change is printed as the ratio in per cent, not its difference from 1",
+        TAKEAWAYS_PY,
+        "p = round(100 * (ratio - 1.0))",
+        "p = round(100 * ratio)",
+        (REPORT,),
+    ),
+    Mutant(
+        "takeaway-thesis-all-as-sound",
+        "the takeaway counts the findings of doubtful runs as reproduced on sound ones",
+        TAKEAWAYS_PY,
+        'agree = sum(f["verdict"] == REPRODUCED for f in sound)',
+        'agree = sum(f["verdict"] == REPRODUCED for f in found)',
+        (REPORT,),
+    ),
+    Mutant(
+        "progress-batches-uncosted",
+        "the share of all the work counts every batch alike, whatever its cost",
+        PROGRESS_PY,
+        "running = sum(self.costs[k] * s for k, s in self.share.items() if k in self.costs)",
+        "running = sum(s for k, s in self.share.items() if k in self.costs)",
+        (PROGRESS,),
+    ),
+    Mutant(
+        "progress-finished-steps-dropped",
+        "a finished batch that did not say its car-steps counts none",
+        PROGRESS_PY,
+        "car_steps = last if car_steps is None else car_steps",
+        "car_steps = 0 if car_steps is None else car_steps",
+        (PROGRESS,),
+    ),
+    Mutant(
+        "progress-workers-silent",
+        "a sweep's workers report nothing from inside their batches",
+        "src/unsprung/study/sweep/batch.py",
+        "report = worker_reporter(*progress) if progress else None",
+        "report = None",
+        (f"{SWEEP}::test_two_by_two_sweep_on_a_local_cluster",),
+    ),
+    Mutant(
+        "progress-car-steps-past-the-end",
+        "a car's steps are counted on after it has ended",
+        "src/unsprung/car/simulate.py",
+        "progress(share, int(np.minimum(round(share * n_max), n_control).sum()))",
+        "progress(share, int(round(share * n_max) * n_control.size))",
+        (f"{SIMULATE}::test_progress_counts_each_cars_steps_until_its_own_end",),
+    ),
+    Mutant(
+        "figure-text-too-small",
+        "figure text sized 2 px under the least the report can show legibly",
+        "src/unsprung/study/report/style.py",
+        "def text_pt(width_in: float, px: float = MIN_TEXT_PX + 0.5) -> float:",
+        "def text_pt(width_in: float, px: float = MIN_TEXT_PX - 2.0) -> float:",
+        (REPORT,),
+    ),
+    Mutant(
+        "heat-map-fixed-font",
+        "the heat map's numbers and labels at a fixed 7 pt, whatever the figure's width",
+        FIGURES_PY,
+        "    width = 12.0\n    font = text_pt(width)\n    size = (width,",
+        "    width = 12.0\n    font = 7.0\n    size = (width,",
+        (REPORT,),
+    ),
+    Mutant(
+        "spectra-linear-frequency",
+        "the spectra on a linear frequency axis",
+        FIGURES_PY,
+        "ax.loglog(f[keep], s[key][keep], color=colours[c], lw=0.9)",
+        "ax.semilogy(f[keep], s[key][keep], color=colours[c], lw=0.9)",
+        (REPORT,),
+    ),
+    Mutant(
+        "anchor-underscores",
+        "headings' anchors join words with underscores (GitHub's join with hyphens)",
+        "src/unsprung/study/report/html.py",
+        'return text.replace(" ", "-")',
+        'return text.replace(" ", "_")',
+        (REPORT,),
+    ),
+    Mutant(
+        "scored-time-one-step-short",
+        "the scored time is one step short of its rows",
+        TRACE,
+        "sim_time_s=round(n * tr.dt, 9),",
+        "sim_time_s=round((n - 1) * tr.dt, 9),",
+        (f"{CLI_METRICS}::test_a_run_agrees_with_quantities_computed_here_from_its_inputs",),
+    ),
+    Mutant(
+        "scored-ends-at-front-axle",
+        "the scored section ends when the front axle leaves it, not the rear",
+        TRACE,
+        "end = int(np.searchsorted(rear, road.scored_end_m))",
+        "end = int(np.searchsorted(front, road.scored_end_m))",
+        (f"{CLI_METRICS}::test_a_run_agrees_with_quantities_computed_here_from_its_inputs",),
     ),
 ]
 

@@ -368,3 +368,16 @@ def test_the_report_has_a_table_of_contents_whose_links_reach_their_sections(tmp
     links = re.findall(r'<a href="#([^"]+)">', page)
     ids = set(re.findall(r' id="([^"]+)"', page))
     assert len(links) == 5 and set(links) <= ids, (links, ids)
+
+
+def test_ratios_are_shown_to_the_precision_their_seeds_support():
+    from unsprung.study.ensemble import Interval
+    from unsprung.study.report.summary import _fmt_interval
+
+    # one realisation: two decimals; with seeds, the half-width's two significant figures
+    assert _fmt_interval(Interval(0.8123, 0.8123, 0.8123, 1)) == "0.81"
+    assert _fmt_interval(Interval(0.9, 0.7, 1.1, 8)) == "0.90 [0.70, 1.10]"  # ±0.2
+    assert _fmt_interval(Interval(0.9, 0.85, 0.95, 8)) == "0.900 [0.850, 0.950]"  # ±0.05
+    assert _fmt_interval(Interval(0.9, 0.896, 0.904, 8)) == "0.9000 [0.8960, 0.9040]"  # ±0.004
+    rows = [_row("passive"), _row("sh", 0.9123)]
+    assert "| SH | 0.91 | 0.91 | 0.91 | 1.00 |" in _summary(rows)  # a_peak … σ_Fz / passive

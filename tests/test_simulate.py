@@ -225,3 +225,21 @@ def test_no_comb_in_the_unsprung_spectra_at_10_kmh(gerotek_runs):
         zu_ddot = np.gradient(tr.zu_dot[tr.scored], tr.dt, axis=0)
         for c in range(4):
             assert _worst_notch(zu_ddot[:, c], 1.0 / tr.dt) <= 2.0, (run.controller, c)
+
+
+def test_progress_counts_each_cars_steps_until_its_own_end():
+    # two cars on the flat road at 72 and 108 km/h: the faster one ends a third sooner. The
+    # progress's car-steps count each car's steps only while it runs, so the last report is
+    # the runs' own step count (one recorded row per step), not twice the longer run's
+    seen = []
+    runs = simulate_cases(
+        [Case("flat", 72.0, "passive"), Case("flat", 108.0, "passive")],
+        progress=lambda share, car_steps: seen.append((share, car_steps)),
+    )
+    shares, steps = zip(*seen, strict=True)
+    assert len(seen) >= 40 and np.all(np.diff(shares) > 0) and np.all(np.diff(steps) > 0)
+    longer = max(r.steps for r in runs)
+    assert runs[0].steps > 1.3 * runs[1].steps  # the two really end apart
+    # the last report is within the loop's last reporting interval of the end
+    assert sum(r.steps for r in runs) - steps[-1] <= 2 * longer / 50
+    assert steps[-1] < 2 * longer * shares[-1] - 0.3 * runs[1].steps

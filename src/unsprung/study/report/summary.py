@@ -194,7 +194,7 @@ def _normalised_table(group, ran, thesis, ratios) -> list[str]:
     for c in ran[1:]:
         spread = (ratios or {}).get(c, {})
         cells = [
-            _fmt_interval(spread[k]) if k in spread else _fmt(group[c][k] / passive[k])
+            _fmt_interval(spread[k]) if k in spread else _fmt_ratio(group[c][k] / passive[k])
             for k in FINDING_KEYS
         ]
         rows.append([_flagged(c, group[c], passive), *cells])
@@ -204,8 +204,12 @@ def _normalised_table(group, ran, thesis, ratios) -> list[str]:
                 t[CONTROLLER_ROW[c]][COLUMNS.index(k)] / t["Nominal"][COLUMNS.index(k)]
                 for k in FINDING_KEYS
             ]
-            rows.append([f"*{display_name(c)} (thesis)*", *map(_fmt, ratio)])
-    how = " (mean of the paired ratios [95 % interval] over seeds)" if ratios else ""
+            rows.append([f"*{display_name(c)} (thesis)*", *map(_fmt_ratio, ratio)])
+    how = (
+        " (mean of the paired ratios [95 % interval] over seeds)"
+        if ratios
+        else " (one road realisation, to two decimals: `--seeds N` gives intervals)"
+    )
     return [
         f"Relative to the passive car{how}; a ratio's mark is the worse of its run's and the"
         " passive run's doubt:",
@@ -221,10 +225,21 @@ def _finding_text(f: dict) -> str:
     return f"{f['controller']} {NAMES[f['kpi']]} ({side} in the thesis, {ratio} of passive here)"
 
 
+def _fmt_ratio(ratio: float) -> str:
+    """A ratio of one road realisation: two decimals (realisations differ by a few per cent,
+    so a third decimal would be noise)."""
+    return f"{ratio:.2f}" if math.isfinite(ratio) else "—"
+
+
 def _fmt_interval(iv: Interval) -> str:
+    """A mean and its 95 % interval to the decimals the interval supports: the half-width's
+    first two significant figures (two to four decimals)."""
     if iv.n <= 1:
-        return f"{iv.mean:.3f}"
-    return f"{iv.mean:.3f} [{iv.low:.3f}, {iv.high:.3f}]"
+        return _fmt_ratio(iv.mean)
+    half = (iv.high - iv.low) / 2
+    digits = 1 - math.floor(math.log10(half)) if half > 0 and math.isfinite(half) else 3
+    d = min(4, max(2, digits))
+    return f"{iv.mean:.{d}f} [{iv.low:.{d}f}, {iv.high:.{d}f}]"
 
 
 def _counts(found: list[dict]) -> str:
@@ -342,7 +357,7 @@ def render_summary(rows: list[RunResult], settings, facts: StudyFacts) -> str:
         for f in worst:
             head.append(
                 f"- {f['road']} {f['speed_kmh']:g} km/h, {f['controller']} {NAMES[f['kpi']]}:"
-                f" {f['ours_ratio']:.3f} here, {f['thesis_ratio']:.3f} in the thesis"
+                f" {f['ours_ratio']:.2f} here, {f['thesis_ratio']:.2f} in the thesis"
                 + (" (a doubtful run)" if f.get("doubtful") else "")
             )
         head.append("")
