@@ -120,6 +120,7 @@ SWEEP = "tests/test_sweep.py"
 VARIANT = "tests/test_road_variant.py"
 DOUBT = "tests/test_doubt.py"
 PROGRESS = "tests/test_progress.py"
+IRI = "tests/test_iri.py"
 
 LAWS = "src/unsprung/control/laws.py"
 CONTROLLERS = "src/unsprung/control/controllers.py"
@@ -143,6 +144,7 @@ VARIANT_PY = "src/unsprung/road/variant.py"
 TAKEAWAYS_PY = "src/unsprung/study/report/takeaways.py"
 PROGRESS_PY = "src/unsprung/study/progress.py"
 FIGURES_PY = "src/unsprung/study/report/figures.py"
+IRI_PY = "src/unsprung/road/iri.py"
 
 MUTANTS: list[Mutant] = [
     # --- control laws, controllers, registry --------------------------------------------------
@@ -768,8 +770,8 @@ MUTANTS: list[Mutant] = [
         "report-doubt-front-wheels-only",
         "the lift-off check looks at the front wheels only (the rear ones lift first)",
         "src/unsprung/metrics/doubt.py",
-        'keys = [rule.key.format(wheel=w) for w in CORNERS] if',
-        'keys = [rule.key.format(wheel=w) for w in CORNERS[:2]] if',
+        "keys = [rule.key.format(wheel=w) for w in CORNERS] if",
+        "keys = [rule.key.format(wheel=w) for w in CORNERS[:2]] if",
         (DOUBT,),
     ),
     Mutant(
@@ -1390,6 +1392,46 @@ MUTANTS: list[Mutant] = [
         "end = int(np.searchsorted(rear, road.scored_end_m))",
         "end = int(np.searchsorted(front, road.scored_end_m))",
         (f"{CLI_METRICS}::test_a_run_agrees_with_quantities_computed_here_from_its_inputs",),
+    ),
+    Mutant(
+        "iri-golden-car-k1",
+        "the golden car's tyre rate k1 = 635 s⁻² (digits swapped; ASTM E1926 has 653)",
+        IRI_PY,
+        'GOLDEN_CAR = {"k1": 653.0,',
+        'GOLDEN_CAR = {"k1": 635.0,',
+        (IRI,),
+    ),
+    Mutant(
+        "iri-unsmoothed",
+        "the IRI skips the 0.25 m moving average",
+        IRI_PY,
+        "def iri(profile: np.ndarray, dx_m: float, smooth: bool = True) -> float:",
+        "def iri(profile: np.ndarray, dx_m: float, smooth: bool = False) -> float:",
+        (IRI,),
+    ),
+    Mutant(
+        "iri-starts-at-rest",
+        "the golden car starts at rest, not moving with the first 11 m's slope",
+        IRI_PY,
+        "x = np.array([y[0], slope * speed_mps, y[0], slope * speed_mps])",
+        "x = np.array([y[0], 0.0, y[0], 0.0])",
+        (IRI,),
+    ),
+    Mutant(
+        "iri-input-rate-dropped",
+        "the profile is held constant over a step (its rate between samples dropped)",
+        IRI_PY,
+        "x = phi @ x + gamma_y * y[k] + gamma_rate * rate",
+        "x = phi @ x + gamma_y * y[k]",
+        (IRI,),
+    ),
+    Mutant(
+        "iso8608-class-one-low",
+        "the ISO 8608 class is the one below (a floor where the bound needs a ceiling)",
+        IRI_PY,
+        "index = max(0, math.ceil(math.log(g0_m3 / 32e-6, 4)))",
+        "index = max(0, math.floor(math.log(g0_m3 / 32e-6, 4)))",
+        (IRI,),
     ),
 ]
 

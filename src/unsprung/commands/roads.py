@@ -173,8 +173,12 @@ def run_show(args: argparse.Namespace) -> int:
         ),
         ("n", s["n_spec"], s["n_fit"], "road index"),
     ]
-    if road.iso8608_class:
-        rows.append(("iso8608", road.iso8608_class, None, "class (class-mean G(φ0))"))
+    rows.append(("iso8608", road.iso8608_class or None, s["iso8608_class_fit"],
+                 "class: of G(φ0) at 0.1 cycles/m (the fit's, fitted)"))  # fmt: skip
+    for side, sign in (("left", "+"), ("right", "−")):
+        where = f"track y = {sign}{road_api.TRACK_WIDTH_M / 2:g} m"
+        note = f"golden car, 80 km/h, 0.25 m average; {where}"
+        rows.append((f"IRI_{side} (m/km)", None, s["iri_m_per_km"][side], note))
     print(format_table(["quantity", "specified", "fitted", "note"], rows))
     width = road_api.TRACK_WIDTH_M
     print(f"left/right coherence γ² at {width:g} m (y = ±{width / 2:g} m):")

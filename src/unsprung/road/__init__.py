@@ -21,6 +21,8 @@ Modules:
 - :mod:`~unsprung.road.crg`: OpenCRG import and export;
 - :mod:`~unsprung.road.surface`: :class:`Road`, the height grid and what is read off it;
 - :mod:`~unsprung.road.spectrum`: Welch PSD, the power-law fit, track coherence;
+- :mod:`~unsprung.road.iri`: the International Roughness Index (ASTM E1926) and the ISO 8608
+  class of a spectrum;
 - :mod:`~unsprung.road.envelope`: the tyre envelope (grey-scale dilation);
 - :mod:`~unsprung.road.mesh`: display meshes and file exports;
 - :mod:`~unsprung.road.cache`: the content-addressed cache of grids and envelopes;

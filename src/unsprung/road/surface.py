@@ -19,6 +19,8 @@ from unsprung.road import cache
 # by name: the package's own ``envelope`` is the function, not this module
 from unsprung.road.envelope import cam_envelope, disc_envelope
 from unsprung.road.envelope import envelope as sphere_envelope
+from unsprung.road.iri import iri, iso8608_class
+from unsprung.road.spec import ISO8608_PHI0_CPM
 from unsprung.road.spectrum import (
     FIT_BAND_CPM,
     band_means,
@@ -235,6 +237,12 @@ class Road:
             A_fit = n_fit = None
         phi, msc = self.coherence(TRACK_WIDTH_M, band[0])
         bands = band_means(phi, msc, COHERENCE_BANDS_CPM)
+        half = TRACK_WIDTH_M / 2
+        # each wheel track's IRI, and the ISO 8608 class of the fitted G at φ0
+        iri_m_per_km = {side: iri(self.track(y), self.dx) for side, y in (("left", half),
+                        ("right", -half))}  # fmt: skip
+        g0 = A_fit * ISO8608_PHI0_CPM**-n_fit if A_fit else None
+        fitted_class = iso8608_class(g0) if g0 else None
         return {
             "name": self.name,
             "description": self.description,
@@ -249,6 +257,8 @@ class Road:
             "n_fit": n_fit,
             "band_cpm": list(band),
             "iso8608_class": self.iso8608_class,
+            "iso8608_class_fit": fitted_class,
+            "iri_m_per_km": iri_m_per_km,
             "total_length_m": self.length_m,
             "lead_in_m": self.lead_in_m,
             "scored_start_m": self.scored_start_m,
