@@ -121,6 +121,7 @@ VARIANT = "tests/test_road_variant.py"
 DOUBT = "tests/test_doubt.py"
 PROGRESS = "tests/test_progress.py"
 IRI = "tests/test_iri.py"
+ISO2631 = "tests/test_iso2631.py"
 
 LAWS = "src/unsprung/control/laws.py"
 CONTROLLERS = "src/unsprung/control/controllers.py"
@@ -145,6 +146,7 @@ TAKEAWAYS_PY = "src/unsprung/study/report/takeaways.py"
 PROGRESS_PY = "src/unsprung/study/progress.py"
 FIGURES_PY = "src/unsprung/study/report/figures.py"
 IRI_PY = "src/unsprung/road/iri.py"
+ISO2631_PY = "src/unsprung/metrics/iso2631.py"
 
 MUTANTS: list[Mutant] = [
     # --- control laws, controllers, registry --------------------------------------------------
@@ -1432,6 +1434,54 @@ MUTANTS: list[Mutant] = [
         "index = max(0, math.ceil(math.log(g0_m3 / 32e-6, 4)))",
         "index = max(0, math.floor(math.log(g0_m3 / 32e-6, 4)))",
         (IRI,),
+    ),
+    Mutant(
+        "wd-transition-at-1hz",
+        "Wd's acceleration-velocity transition at 1 Hz (We's) instead of 2 Hz",
+        WEIGHTING_PY,
+        '"ISO 2631-1 Wd (horizontal, seated)", 0.4, 100.0, 2.0, 2.0, 0.63)',
+        '"ISO 2631-1 Wd (horizontal, seated)", 0.4, 100.0, 1.0, 1.0, 0.63)',
+        (ISO2631,),
+    ),
+    Mutant(
+        "we-q4",
+        "We's transition Q4 0.71 instead of the standard's 0.63",
+        WEIGHTING_PY,
+        '"ISO 2631-1 We (rotational, seated)", 0.4, 100.0, 1.0, 1.0, 0.63)',
+        '"ISO 2631-1 We (rotational, seated)", 0.4, 100.0, 1.0, 1.0, 0.71)',
+        (ISO2631,),
+    ),
+    Mutant(
+        "k-pitch-as-roll",
+        "pitch's comfort factor 0.63 m/rad (roll's) instead of 0.4",
+        ISO2631_PY,
+        '"pitch": Axis("pitch", WE, 0.40, None, "rad/s²"),',
+        '"pitch": Axis("pitch", WE, 0.63, None, "rad/s²"),',
+        (ISO2631,),
+    ),
+    Mutant(
+        "k-health-x-one",
+        "the health factor of x is 1 instead of 1.4",
+        ISO2631_PY,
+        '"x": Axis("x", WD, 1.0, 1.4, "m/s²"),',
+        '"x": Axis("x", WD, 1.0, 1.0, "m/s²"),',
+        (ISO2631,),
+    ),
+    Mutant(
+        "mtvv-window-4s",
+        "the running RMS integrates over 4 s instead of 1 s",
+        ISO2631_PY,
+        "MTVV_WINDOW_S = 1.0",
+        "MTVV_WINDOW_S = 4.0",
+        (ISO2631,),
+    ),
+    Mutant(
+        "mtvv-ratio-limit-lax",
+        "the MTVV/aw limit of the basic method is 5 instead of 1.5",
+        ISO2631_PY,
+        "MTVV_RATIO_LIMIT = 1.5",
+        "MTVV_RATIO_LIMIT = 5.0",
+        (ISO2631,),
     ),
 ]
 

@@ -39,11 +39,67 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="zuo-nayfeh",
         help="zuo-nayfeh: Wv and Wms (thesis); iso: exact Wk and Wf (default: zuo-nayfeh)",
     )
+    p.add_argument(
+        "--axes",
+        nargs="+",
+        metavar="AXIS=COLUMN",
+        help="score a seat by ISO 2631-1 in several axes instead: x, y, z (m/s²), roll, pitch,"
+        " yaw (rad/s²), each from its column, e.g. --axes x=ax y=ay z=az; per axis aw, VDV,"
+        " MTVV and crest factor, the point vibration total value and the method that applies",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
+def _axes(spec: list[str]) -> dict[str, str]:
+    """``AXIS=COLUMN`` pairs → axis → column (before any file is read)."""
+    from unsprung.errors import InputError
+    from unsprung.metrics.iso2631 import AXES
+
+    out: dict[str, str] = {}
+    for item in spec:
+        axis, sep, column = item.partition("=")
+        if not sep or not column:
+            raise InputError(f"--axes: {item!r} is not AXIS=COLUMN")
+        if axis not in AXES:
+            raise InputError(f"--axes: unknown axis {axis!r} (known: {', '.join(AXES)})")
+        if axis in out:
+            raise InputError(f"--axes: axis {axis!r} given twice")
+        out[axis] = column
+    return out
+
+
+def run_seat(args: argparse.Namespace) -> int:
+    """``--axes``: the multi-axis ISO 2631-1 report of a measured record."""
+    from unsprung.metrics.iso2631 import AXES, seat_vibration
+    from unsprung.metrics.records import read_records
+
+    axes = _axes(args.axes)
+    records = read_records(args.file, list(axes.values()), args.time_column, args.scored)
+    first = next(iter(records.values()))
+    seat = seat_vibration({a: records[c].values for a, c in axes.items()}, first.fs_hz)
+    if args.json:
+        print(json.dumps({**seat.as_dict(), "duration_s": first.duration_s,
+                          "fs_hz": float(f"{first.fs_hz:.9g}")}))  # fmt: skip
+        return 0
+    rows = []
+    for a, v in seat.axes.items():
+        unit = AXES[a].unit
+        rows.append((a, axes[a], AXES[a].weighting.name, v.aw, v.vdv, v.mtvv, v.crest_factor,
+                     unit))  # fmt: skip
+    print(f"{first.path}  ISO 2631-1, seated, {first.duration_s:.1f} s at {first.fs_hz:.0f} Hz")
+    print(format_table(["axis", "column", "weighting", "aw", "VDV", "MTVV", "crest", "unit"], rows))
+    print(f"point vibration total value (comfort k): {seat.total_aw:.4g} m/s²;"
+          f" total VDV {seat.total_vdv:.4g} m/s^1.75")  # fmt: skip
+    if seat.health_aw is not None:
+        print(f"health (largest k·aw of x, y, z; k 1.4, 1.4, 1): {seat.health_aw:.4g} m/s²")
+    print(f"method: {seat.method}")
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.axes:
+        return run_seat(args)
     record = read_record(
         args.file, time_column=args.time_column, column=args.column, scored=args.scored
     )

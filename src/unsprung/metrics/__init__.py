@@ -3,7 +3,10 @@
 - :mod:`~unsprung.metrics.quantities`: the one table of every KPI and run check, its key,
   unit and definition;
 - :mod:`~unsprung.metrics.weighting`: Wv, Wms (Zuo & Nayfeh, thesis eqs. 2.13/2.14), exact
-  Wk and Wf, applied in the frequency domain (``apply_weighting``);
+  Wk, Wf, Wd and We, applied in the frequency domain (``apply_weighting``);
+- :mod:`~unsprung.metrics.iso2631`: ISO 2631-1 at a seat in every axis (Wd, Wk, We), aw,
+  VDV, MTVV and crest factor, the point vibration total value and the method that applies
+  (``seat_vibration``);
 - :mod:`~unsprung.metrics.kpi`: VDV, MSDV, a_peak, σ_Fz (eq. 2.16), e_c (eq. 2.17),
   ``ride_comfort`` of a record and the frequency-domain index J (``performance_index``);
 - :mod:`~unsprung.metrics.records`: reading a vertical-acceleration record from CSV

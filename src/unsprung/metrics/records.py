@@ -172,6 +172,19 @@ def read_record(
         sample rate under 100 Hz, a record shorter than :data:`MIN_DURATION_S`, or with
         ``scored`` no scored column or scored rows that are not one stretch.
     """
+    return next(iter(read_records(path, None if column is None else [column], time_column,
+                                  scored).values()))  # fmt: skip
+
+
+def read_records(
+    path: str | Path,
+    columns: list[str] | None,
+    time_column: str | None = None,
+    scored: bool = False,
+) -> dict[str, Record]:
+    """Read several signal columns of one CSV file on their shared time base: column →
+    :class:`Record` (see :func:`read_record`; the file is parsed once). ``columns`` None:
+    the first column that is not the time column."""
     path = Path(path)
     header, rows = _parse_rows(path, _read_text(path))
     if time_column is None:
@@ -182,20 +195,21 @@ def read_record(
         )
     skip = {time_column, SCORED_COLUMN} if scored else {time_column}
     others = [h for h in header if h not in skip]
-    if column is None:
+    if columns is None:
         if not others:
             raise InputError(f"{path}: header: no signal column besides {time_column!r}")
-        column = others[0]
-    elif column not in header or column in skip:
-        raise InputError(
-            f"{path}: header: no signal column {column!r} (columns: {', '.join(others)})"
-        )
+        columns = others[:1]
+    for column in columns:
+        if column not in header or column in skip:
+            raise InputError(
+                f"{path}: header: no signal column {column!r} (columns: {', '.join(others)})"
+            )
     if scored:
         rows = _scored_rows(path, header, rows)
     t = _column(path, time_column, header.index(time_column), rows)
-    values = _column(path, column, header.index(column), rows)
+    values = {c: _column(path, c, header.index(c), rows) for c in columns}  # a bad value first
     fs = _sample_rate(path, time_column, t, [line for line, _ in rows])
-    return Record(path, column, t, values, fs)
+    return {c: Record(path, c, t, v, fs) for c, v in values.items()}
 
 
 def _scored_rows(path: Path, header: list[str], rows: list) -> list:

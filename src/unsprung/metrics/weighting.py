@@ -1,6 +1,6 @@
 """Human-vibration frequency weightings (ISO 2631-1) and their application to records.
 
-Four weightings, each a continuous transfer function ``W(s) = num(s) / den(s)`` in
+Six weightings, each a continuous transfer function ``W(s) = num(s) / den(s)`` in
 descending powers of s (s in rad/s):
 
 - ``wv``: Zuo & Nayfeh's 4th/5th-order fit of ISO 2631-1 Wk (vertical comfort), thesis
@@ -9,7 +9,8 @@ descending powers of s (s in rad/s):
   (eq. 2.14) drops the denominator's s³ term (19.06), which leaves two poles in the right
   half-plane; the published filter has it, and with it the fit is within 0.15 dB of Wf over
   0.1–0.5 Hz.
-- ``wk`` and ``wf``: the exact ISO 2631-1 (Annex A) / ISO 8041 weightings, the product of a
+- ``wk``, ``wf``, ``wd`` and ``we``: the exact ISO 2631-1 (Annex A) / ISO 8041 weightings
+  (vertical, motion sickness, horizontal, rotational), each the product of a
   band-limiting high-pass and low-pass (2nd-order Butterworth, Q = 1/√2), the
   acceleration–velocity transition ``(1 + s/ω3) / (1 + s/(Q4 ω4) + s²/ω4²)`` and the upward
   step ``(s² + s ω5/Q5 + ω5²) / (s² + s ω6/Q6 + ω6²)``.
@@ -170,7 +171,12 @@ WF = iso_weighting(
     0.80,
 )
 
-WEIGHTINGS = {w.name: w for w in (WV, WMS, WK, WF)}
+#: Horizontal (x, y) seated: the a-v transition at 2 Hz, no upward step.
+WD = iso_weighting("wd", "ISO 2631-1 Wd (horizontal, seated)", 0.4, 100.0, 2.0, 2.0, 0.63)
+#: Rotational (roll, pitch, yaw) seated: the transition at 1 Hz.
+WE = iso_weighting("we", "ISO 2631-1 We (rotational, seated)", 0.4, 100.0, 1.0, 1.0, 0.63)
+
+WEIGHTINGS = {w.name: w for w in (WV, WMS, WK, WF, WD, WE)}
 
 #: Weighting families selectable by ``--weighting``: (comfort, motion sickness).
 FAMILIES = {"zuo-nayfeh": (WV, WMS), "iso": (WK, WF)}
