@@ -164,6 +164,14 @@
       <freejoint name="chassis"/>
       <inertial pos="0 0 0" mass="1339.96" diaginertia="500 2500 2800"/>
       <site name="cog" pos="0 0 0" size="0.04"/>
+      <!-- the seats, where ISO 2631-1 scores the ride (accelerometers "seat_*_acc" below, in
+           the chassis frame). Our choice, a mid-size saloon's H-points: the driver (left-hand
+           drive) 1.45 m behind the front axle, 0.37 m left of the centre line, the seat's
+           surface 0.50 m above the road at design ride height; the rear passenger (right)
+           2.25 m behind the front axle (0.55 m ahead of the rear), 0.37 m right, 0.52 m up.
+           A model file of one's own moves them; without them a run has no seat metrics -->
+      <site name="seat_driver" pos="-0.442912 0.37 -0.05" size="0.03"/>
+      <site name="seat_rear" pos="-1.242912 -0.37 -0.03" size="0.03"/>
       <geom name="body_shell" type="box" pos="-0.4 0 0.1" size="2.1 0.85 0.25"
             rgba="0.7 0.1 0.1 0.6"/>
       <site name="fl_body_site" pos="1.007088 0.8 -0.24" size="0.02"/>
@@ -326,5 +334,8 @@
     <framepos name="fr_wheel_pos" objtype="body" objname="fr_wheel"/>
     <framepos name="rl_wheel_pos" objtype="body" objname="rl_wheel"/>
     <framepos name="rr_wheel_pos" objtype="body" objname="rr_wheel"/>
+    <!-- what a seat pad's accelerometer reads: specific force in the chassis frame -->
+    <accelerometer name="seat_driver_acc" site="seat_driver"/>
+    <accelerometer name="seat_rear_acc" site="seat_rear"/>
   </sensor>
 </mujoco>

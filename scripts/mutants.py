@@ -1483,6 +1483,30 @@ MUTANTS: list[Mutant] = [
         "MTVV_RATIO_LIMIT = 5.0",
         (ISO2631,),
     ),
+    Mutant(
+        "iso-method-every-axis-decides",
+        "a negligible axis's bursts decide the method (no share of the dominant axis needed)",
+        ISO2631_PY,
+        "DECIDING_SHARE = 0.25",
+        "DECIDING_SHARE = 0.0",
+        (ISO2631,),
+    ),
+    Mutant(
+        "seat-gravity-left-in",
+        "the seats' accelerometers keep their static reading (gravity) in",
+        TRACE,
+        "    return raw - raw[0]\n",
+        "    return raw\n",
+        (f"{FULL_CAR}::test_the_seats_accelerometers_are_the_rigid_bodys_kinematics",),
+    ),
+    Mutant(
+        "seat-roll-pitch-swapped",
+        "the seat's roll and pitch take each other's angular acceleration",
+        TRACE,
+        '"roll": angular[:, 0],\n                   "pitch": angular[:, 1]}',
+        '"roll": angular[:, 1],\n                   "pitch": angular[:, 0]}',
+        (f"{FULL_CAR}::test_the_seats_accelerometers_are_the_rigid_bodys_kinematics",),
+    ),
 ]
 
 

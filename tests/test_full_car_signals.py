@@ -274,3 +274,33 @@ def test_a_landing_tread_carries_its_load_at_the_step_it_lands():
         landings += int(np.sum((gap_before < -1e-4) & hung & (f_z > 0.0)))
         hung = f_z == 0.0
     assert landings >= 20  # wheels did land here, from the air to 0.1 mm or more inside
+
+
+def test_the_seats_accelerometers_are_the_rigid_bodys_kinematics(passive_run):
+    # A seat's vertical reading against the CoG's world vertical acceleration plus the
+    # body's angular accelerations times the seat's offsets (written here from the model
+    # file: driver x −0.443, y +0.37 m; rear x −1.243, y −0.37 m from the sprung CoG):
+    # z_seat ≈ a_z + α_roll·y − α_pitch·x for small angles (a point ahead, +x, falls as
+    # the body pitches about +y). What the small-angle form leaves out — the tilt's share
+    # of gravity g(1 − cos θ) ≤ 9.81·0.054²/2 = 0.014 m/s², the centripetal ω²r ≤ 1² × 1.3
+    # m/s² only at the peaks, the forward acceleration × tilt — stays under 4 % of the
+    # signal's RMS; a seat on the wrong side or a wrong column is off by tens of per cent
+    tr = passive_run.trace
+    sl = tr.scored
+    alpha = np.gradient(tr.body_rate, tr.dt, axis=0)[sl]
+    for k, (x_s, y_s) in enumerate(((-0.442912, 0.37), (-1.242912, -0.37))):
+        expected = tr.a_z[sl] + alpha[:, 0] * y_s - alpha[:, 1] * x_s
+        got = tr.seat_acc[sl, k, 2]
+        rms = np.sqrt(np.mean(expected**2))
+        assert rms > 0.3  # the potholes move the seats
+        assert np.sqrt(np.mean((got - expected) ** 2)) < 0.04 * rms, k
+    # and the KPIs score them: the driver's z aw is the Wk-weighted RMS of that signal
+    from unsprung.metrics.kpi import aw
+    from unsprung.metrics.weighting import apply_weighting
+
+    fs = 1.0 / tr.dt
+    z_w = apply_weighting(tr.seat_acc[sl, 0, 2], fs, "wk")
+    assert passive_run.kpis["seat_driver_z_aw"] == pytest.approx(float(aw(z_w)), rel=1e-9)
+    # pitch is the rotation about y, the body rate's second component, weighted by We
+    pitch_w = apply_weighting(alpha[:, 1], fs, "we")
+    assert passive_run.kpis["seat_rear_pitch_aw"] == pytest.approx(float(aw(pitch_w)), rel=1e-9)

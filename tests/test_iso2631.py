@@ -132,3 +132,18 @@ def test_metrics_scores_a_measured_seat_record_in_several_axes(tmp_path, capsys)
         assert main(["metrics", str(path), *argv]) == 2
         err = capsys.readouterr().err
         assert needle in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_an_axis_far_under_the_dominant_one_does_not_decide_the_method():
+    # z steady at 1 m/s² (4 Hz); y a burst of 2 s at 0.1 m/s² (1 Hz, Wd 1.011) in 30 s:
+    # y's own MTVV/aw is √15, but its k·aw (0.018) is under a quarter of z's (0.68), so
+    # the seat's RMS is not misled by it; a burst of 1.3 m/s² (k·aw 0.24 ≥ 0.25 × 0.68 =
+    # 0.17) decides
+    z = _sine(4.0, 1.0, seconds=30.0)
+    for amplitude, decides in ((0.1, False), (1.3, True)):
+        y = np.zeros_like(z)
+        burst = _sine(1.0, amplitude, seconds=2.0)
+        y[int(10 * FS) : int(10 * FS) + burst.size] = burst
+        seat = seat_vibration({"y": y, "z": z}, FS)
+        assert seat.basic_method_enough is not decides, (amplitude, seat.reasons)
+        assert all(r.startswith("y ") for r in seat.reasons)

@@ -28,6 +28,7 @@ def _plant(rng) -> SimpleNamespace:
         _i_cog_acc=30,
         _i_wheel_xy=np.array([[31, 32], [33, 34], [35, 36], [37, 38]]),
         _i_hub_vel=np.array([[22, 23, 24], [25, 26, 27], [28, 29, 39], [0, 1, 2]]),
+        _i_seat=np.array([3, 4, 5, 6, 7, 8]),
         _a_damper=np.array([0, 1, 2, 3]),
         _a_motor=np.array([4, 5, 6, 7]),
         qpos=np.zeros((N_CARS, NQ)),

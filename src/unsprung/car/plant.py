@@ -37,6 +37,7 @@ from unsprung.car.tyre import (
 from unsprung.car.vehicle import CORNERS, CarInfo, corner_joint_index
 from unsprung.control.state import CornerState
 from unsprung.errors import InputError, SimulationError
+from unsprung.metrics.quantities import SEATS
 
 if TYPE_CHECKING:
     from unsprung.car.config import SimConfig
@@ -227,6 +228,7 @@ class FullCarPlant:
         self._i_sense = np.array([s.adr[0] + 2 for s in sensor] + joints)
         self._i_tyre_pos = np.array(joints[8:12])
         self._i_cog_acc = model.sensor("body_acc").adr[0] + 2
+        self._i_seat = seat_sensor_columns(model)
         pos = [model.sensor(f"{c}_wheel_pos").adr[0] for c in CORNERS]
         self._i_wheel_xy = np.array([[a, a + 1] for a in pos])
         self._i_wheel_pos = np.array([[a, a + 1, a + 2] for a in pos])
@@ -533,3 +535,12 @@ class FullCarPlant:
     def tyre_load(self) -> np.ndarray:
         """Tyre load F_z per corner (N) now."""
         return self.info.tyre_load(self.qpos[:, self._q_tyre], self.qvel[:, self._v_tyre])
+
+
+def seat_sensor_columns(model) -> np.ndarray:
+    """sensordata columns of the seats' accelerometers (x, y, z of each seat in
+    :data:`SEATS` order), or none if the model lacks one of them."""
+    ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"seat_{s}_acc") for s in SEATS]
+    if min(ids) < 0:
+        return np.zeros(0, dtype=int)
+    return np.array([model.sensor_adr[k] + j for k in ids for j in range(3)], dtype=int)

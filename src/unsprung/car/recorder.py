@@ -74,10 +74,14 @@ class Recorder:
 
     def __init__(self, plant, n_rows: int):
         n, model = plant.n_sim, plant.model
-        #: qvel columns: forward speed, suspension rates, tyre rates, wheel spin rates
-        self.vel_index = np.concatenate(([0], plant._v_susp, plant._v_tyre, plant._v_spin))
+        #: qvel columns: forward speed, suspension rates, tyre rates, wheel spin rates, the
+        #: body's angular velocity in its own frame (the free joint's rotational dofs)
+        self.vel_index = np.concatenate(
+            ([0], plant._v_susp, plant._v_tyre, plant._v_spin, [3, 4, 5])
+        )
         #: sensordata columns: the 16 corner z signals, CoG acceleration, wheel-centre heights,
-        #: the hubs' forward speeds, the wheel centres' x and y
+        #: the hubs' forward speeds, the wheel centres' x and y, the seats' accelerometers
+        #: (x, y, z per seat; none if the model has no seats)
         self.sensor_index = np.concatenate(
             (
                 plant._i_sense[:16],
@@ -86,8 +90,9 @@ class Recorder:
                 plant._i_hub_vel[:, 0],
                 plant._i_wheel_xy[:, 0],
                 plant._i_wheel_xy[:, 1],
+                plant._i_seat,
             )
-        )
+        ).astype(int)
         #: ctrl columns: suspension forces, motor torques
         self.ctrl_index = np.concatenate((plant._a_damper, plant._a_motor))
         self._maps = []

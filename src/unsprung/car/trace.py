@@ -80,6 +80,11 @@ class Trace:
     scored: slice
     dt: float
     mode_names: tuple[str, ...] = ()
+    #: the seats' accelerometers (n, seats, 3), chassis frame, m/s², their static reading
+    #: (gravity at the design attitude) removed; None for a model without seats
+    seat_acc: np.ndarray | None = None
+    #: the body's angular velocity in its own frame (n, 3): roll, pitch, yaw rates, rad/s
+    body_rate: np.ndarray | None = None
 
 
 @dataclass
@@ -205,9 +210,54 @@ def build_trace(plant, i: int) -> Trace:
         scored=_scored_rows(x, info, plant.roads[i]),
         dt=dt,
         mode_names=controller.mode_names,
+        seat_acc=_seat_acc(sd, plant._i_seat.size),
+        body_rate=double(vel, slice(13, 16)),
     )
     rec.release()  # the pages just read: this car's part of the record, copied above
     return trace
+
+
+#: The first recorded sensordata column of the seats' accelerometers (after the 33 others).
+SEAT_COLUMN = 33
+
+
+def _seat_acc(sd: np.ndarray, columns: int) -> np.ndarray | None:
+    """The seats' accelerometer readings less their first (the car at rest on the flat
+    lead-in: gravity in the chassis frame), so a tilt's share of gravity stays in, as a
+    seat pad's accelerometer reads it, and the constant does not."""
+    if columns == 0 or sd.shape[0] == 0:
+        return None
+    raw = sd[:, SEAT_COLUMN : SEAT_COLUMN + columns].astype(float).reshape(sd.shape[0], -1, 3)
+    return raw - raw[0]
+
+
+def seat_kpis(trace: Trace, fs: float) -> dict:
+    """ISO 2631-1 at each seat over the scored rows (:mod:`unsprung.metrics.iso2631`):
+    ``seat_<seat>_<value>`` of :data:`unsprung.metrics.quantities.SEAT_QUANTITIES`."""
+    from unsprung.metrics.iso2631 import seat_vibration
+    from unsprung.metrics.quantities import SEATS
+
+    if trace.seat_acc is None:
+        return {}
+    sl = trace.scored
+    angular = np.gradient(trace.body_rate, trace.dt, axis=0)[sl]  # rad/s²
+    out = {}
+    for k, seat in enumerate(SEATS):
+        acc = trace.seat_acc[sl, k]
+        signals = {"x": acc[:, 0], "y": acc[:, 1], "z": acc[:, 2], "roll": angular[:, 0],
+                   "pitch": angular[:, 1]}  # fmt: skip
+        v = seat_vibration(signals, fs)
+        values = {
+            "total_aw": v.total_aw,
+            "total_vdv": v.total_vdv,
+            **{f"{a}_aw": v.axes[a].aw for a in signals},
+            "z_vdv": v.axes["z"].vdv,
+            "z_mtvv": v.axes["z"].mtvv,
+            "crest_max": max(a.crest_factor for a in v.axes.values()),
+            "basic_method": float(v.basic_method_enough),
+        }
+        out.update({f"seat_{seat}_{key}": float(x) for key, x in values.items()})
+    return out
 
 
 def write_trace_csv(trace: Trace, path) -> None:
@@ -312,4 +362,5 @@ def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
         out[f"sigma_fz_{c}"] = float(s)
         out[f"e_c_{c}"] = float(e)
         out[f"liftoff_{c}"] = float(lo)
+    out.update(seat_kpis(tr, fs))
     return out

@@ -107,7 +107,10 @@ def run(args: argparse.Namespace) -> int:
         return 0
     # the comparison's KPI and run columns (one list to keep), then each wheel's lift-off
     liftoff = tuple(f"liftoff_{c}" for c in ("fl", "fr", "rl", "rr"))
-    keys = ("road", "speed_kmh", "controller", "vehicle", "doubt", *KPI_KEYS, *RUN_KEYS, *liftoff)
+    seats = ("seat_driver_total_aw", "seat_rear_total_aw", "seat_driver_total_vdv",
+             "seat_rear_total_vdv")  # fmt: skip
+    keys = ("road", "speed_kmh", "controller", "vehicle", "doubt", *KPI_KEYS, *seats, *RUN_KEYS,
+            *liftoff)  # fmt: skip
     for key in keys:
         value = out.get(key)
         text = f"{value:.4g}" if isinstance(value, float) else str(value)

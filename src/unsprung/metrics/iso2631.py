@@ -12,7 +12,8 @@ For a seated person on the seat surface (ISO 2631-1:1997, §6–§8):
   k = 1.4, 1.4, 1, the axis with the largest ``k aw`` deciding;
 - the method: the basic (RMS) evaluation serves while every axis's crest factor is at most 9
   and ``MTVV/aw ≤ 1.5`` and ``VDV/(aw T^¼) ≤ 1.75`` (§6.3.3); past any of these the RMS
-  underrates the shocks and the running RMS and VDV are to be reported as well.
+  underrates the shocks and the running RMS and VDV are to be reported as well. Only the
+  axes that matter decide: ``k·aw`` at least :data:`DECIDING_SHARE` of the largest.
 """
 
 from __future__ import annotations
@@ -32,6 +33,11 @@ MTVV_RATIO_LIMIT = 1.5
 VDV_RATIO_LIMIT = 1.75
 #: The running RMS's integration time, s (§6.3.1: "1 s is recommended").
 MTVV_WINDOW_S = 1.0
+#: The axes whose shocks decide the method: those with ``k·aw`` at least this share of the
+#: largest (our choice, not the standard's: an axis under a quarter of the dominant one adds
+#: under 3 % to a_v, √(1 + 0.25²) = 1.03, and its bursts do not make the RMS of the seat
+#: misleading).
+DECIDING_SHARE = 0.25
 
 
 @dataclass(frozen=True)
@@ -169,9 +175,10 @@ def seat_vibration(signals: Mapping[str, np.ndarray], fs_hz: float) -> SeatVibra
     total_vdv = sum((k[n] * a.vdv) ** 4 for n, a in axes.items()) ** 0.25
     health = [AXES[n].k_health * a.aw for n, a in axes.items() if AXES[n].k_health]
     reasons = []
+    largest = max(k[n] * a.aw for n, a in axes.items())
     for n, a in axes.items():
-        if not a.aw > 0:
-            continue
+        if not a.aw > 0 or k[n] * a.aw < DECIDING_SHARE * largest:
+            continue  # an axis this far under the dominant one does not decide the method
         if a.crest_factor > CREST_FACTOR_LIMIT:
             reasons.append(f"{n} crest factor {a.crest_factor:.1f} > {CREST_FACTOR_LIMIT:g}")
         if a.mtvv / a.aw > MTVV_RATIO_LIMIT:

@@ -91,13 +91,38 @@ RUN_CHECKS = (
     Quantity("wall_time_s", "s", "wall-clock time of the run's batch, shared over its cars"),
 )
 
+#: The seats ISO 2631-1 scores (sites ``seat_<seat>`` of the model).
+SEATS = ("driver", "rear")
+#: ISO 2631-1 at each seat (``seat_<seat>_<key>``), seated comfort: x, y, z weighted by Wd,
+#: Wd, Wk (k = 1), roll and pitch by We (k = 0.63, 0.4 m/rad), over the scored section.
+SEAT_QUANTITIES = (
+    Quantity("total_aw", "m/s²",
+             "ISO 2631-1 point vibration total value (Σ k² aw²)^½ of x, y, z, roll, pitch"),
+    Quantity("total_vdv", "m/s^1.75", "(Σ (k VDV)⁴)^¼ of the same axes"),
+    Quantity("x_aw", "m/s²", "weighted RMS (Wd) of the fore-aft acceleration"),
+    Quantity("y_aw", "m/s²", "weighted RMS (Wd) of the lateral acceleration"),
+    Quantity("z_aw", "m/s²", "weighted RMS (Wk) of the vertical acceleration"),
+    Quantity("roll_aw", "rad/s²", "weighted RMS (We) of the roll acceleration"),
+    Quantity("pitch_aw", "rad/s²", "weighted RMS (We) of the pitch acceleration"),
+    Quantity("z_vdv", "m/s^1.75", "VDV (Wk) of the vertical acceleration"),
+    Quantity("z_mtvv", "m/s²", "MTVV, the largest 1 s running RMS (Wk), of the vertical"),
+    Quantity("crest_max", "–", "largest crest factor of the axes"),
+    Quantity("basic_method", "", "1 if ISO 2631-1's RMS method serves (crest ≤ 9,"
+             " MTVV/aw ≤ 1.5, VDV/(aw T^¼) ≤ 1.75), else 0"),
+)  # fmt: skip
+SEAT_KEYS = tuple(f"seat_{s}_{q.key}" for s in SEATS for q in SEAT_QUANTITIES)
+
 QUANTITIES = {q.key: q for q in (*KPIS, *RUN_CHECKS)}
+#: Each seat key's quantity (``seat_driver_total_aw`` → ``total_aw``).
+SEAT_QUANTITY = {f"seat_{s}_{q.key}": q for s in SEATS for q in SEAT_QUANTITIES}
 
 
 def unit(key: str) -> str:
     """The unit of ``key``; a per-wheel key (``sigma_fz_fl``) has its quantity's; else ``""``."""
     if key in QUANTITIES:
         return QUANTITIES[key].unit
+    if key in SEAT_QUANTITY:
+        return SEAT_QUANTITY[key].unit
     prefix, _, corner = key.rpartition("_")
     q = QUANTITIES.get(prefix)
     return q.unit if q is not None and q.per_wheel and corner in CORNER_SUFFIXES else ""
@@ -112,4 +137,7 @@ def markdown_table() -> str:
             key += f" (per wheel `{q.key}_fl` … `{q.key}_rr`)"
         definition = q.definition.replace("|", "\\|")
         lines.append(f"| {key} | {definition} | {q.unit} |")
+    for q in SEAT_QUANTITIES:
+        definition = q.definition.replace("|", "\\|")
+        lines.append(f"| `seat_driver_{q.key}`, `seat_rear_{q.key}` | {definition} | {q.unit} |")
     return "\n".join(lines)

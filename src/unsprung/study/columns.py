@@ -11,15 +11,16 @@ from dataclasses import dataclass, field
 
 from unsprung.car.vehicle import CORNERS
 from unsprung.metrics.doubt import Doubt, assess
-from unsprung.metrics.quantities import KPIS, RUN_CHECKS
+from unsprung.metrics.quantities import KPIS, RUN_CHECKS, SEAT_KEYS
 
 #: The thesis's ride metrics, per wheel values and run checks: the keys of
 #: :mod:`unsprung.metrics.quantities`, in its order.
 KPI_KEYS = tuple(q.key for q in KPIS)
 CORNER_KEYS = tuple(f"{q.key}_{c}" for q in (*KPIS, *RUN_CHECKS) if q.per_wheel for c in CORNERS)
 RUN_KEYS = tuple(q.key for q in RUN_CHECKS if not q.per_wheel)
-#: Every value of a run's row beyond its names: KPIs, per-corner values, run checks.
-ROW_KEYS = (*KPI_KEYS, *CORNER_KEYS, *RUN_KEYS)
+#: Every value of a run's row beyond its names: KPIs, per-corner values, the seats' ISO
+#: 2631-1 values, run checks.
+ROW_KEYS = (*KPI_KEYS, *CORNER_KEYS, *SEAT_KEYS, *RUN_KEYS)
 CSV_COLUMNS = (
     "road",
     "seed",
@@ -32,6 +33,7 @@ CSV_COLUMNS = (
     "doubt_reasons",
     *KPI_KEYS,
     *CORNER_KEYS,
+    *SEAT_KEYS,
     *RUN_KEYS,
 )
 #: Identity of a run within a study.

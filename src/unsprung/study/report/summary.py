@@ -182,7 +182,32 @@ def _section(
                 lines.append(f"{name.capitalize()}: " + "; ".join(these) + ".")
         lines.append("")
     lines += _physical_checks(group)
+    lines += _seat_table(group)
     return lines, found
+
+
+def _seat_table(group: dict[str, dict]) -> list[str]:
+    """Per run: the ISO 2631-1 values at the driver's and the rear passenger's seats."""
+    rows = []
+    for c, r in group.items():
+        values = [r.get(f"seat_{s}_{k}", math.nan) for k in ("total_aw", "total_vdv")
+                  for s in ("driver", "rear")]  # fmt: skip
+        if not run_ok(r) or not all(isinstance(v, float) and math.isfinite(v) for v in values):
+            continue
+        basic = all(r.get(f"seat_{s}_basic_method") == 1.0 for s in ("driver", "rear"))
+        rows.append([display_name(c), *(f"{v:.3g}" for v in values),
+                     "RMS" if basic else "RMS, MTVV and VDV"])  # fmt: skip
+    if not rows:
+        return []
+    headers = ["model", "driver a_v (m/s²)", "rear a_v (m/s²)", "driver VDV (m/s^1.75)",
+               "rear VDV (m/s^1.75)", "ISO 2631-1 method"]  # fmt: skip
+    return [
+        "At the seats (ISO 2631-1, seated comfort: x, y, z and roll, pitch, each weighted and"
+        " combined; docs/ride-metrics.md — the thesis's tables above score the CoG):",
+        "",
+        markdown_table(headers, rows),
+        "",
+    ]
 
 
 def _normalised_table(group, ran, thesis, ratios) -> list[str]:
