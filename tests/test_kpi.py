@@ -195,8 +195,10 @@ def test_one_table_names_every_value_a_run_reports():
     from unsprung.study.columns import ROW_KEYS
 
     assert CORNER_SUFFIXES == tuple(CORNERS)
-    counts = {"stop_hits", "bottoming_hits"}  # counts have no unit
+    # counts and flags have no unit
+    counts = {"stop_hits", "bottoming_hits", "seat_driver_basic_method", "seat_rear_basic_method"}
     assert all(unit(k) or k in counts for k in ROW_KEYS), [k for k in ROW_KEYS if not unit(k)]
     assert unit("sigma_fz_rl") == "–" and unit("e_c_fl") == "N" and unit("vdv_v") == "m/s^1.75"
     assert unit("sigma_fz_xx") == "" and unit("a_peak_fl") == ""  # not a per-wheel quantity
+    assert unit("seat_rear_z_vdv") == "m/s^1.75" and unit("seat_driver_roll_aw") == "rad/s²"
     assert all(q.definition for q in QUANTITIES.values())
