@@ -1507,6 +1507,22 @@ MUTANTS: list[Mutant] = [
         '"roll": angular[:, 1],\n                   "pitch": angular[:, 0]}',
         (f"{FULL_CAR}::test_the_seats_accelerometers_are_the_rigid_bodys_kinematics",),
     ),
+    Mutant(
+        "passive-gap-arithmetic-mean",
+        "the passive gap's mean is arithmetic, not geometric, over the scenarios' ratios",
+        TAKEAWAYS_PY,
+        "mean = math.exp(sum(map(math.log, values)) / len(values))",
+        "mean = sum(values) / len(values)",
+        (REPORT,),
+    ),
+    Mutant(
+        "findings-json-thesis-ratio-inverted",
+        "results.json's findings give the thesis's ratio upside down",
+        REPORT_PY,
+        '"thesis_ratio": f["thesis_ratio"], "ratio": iv.mean,',
+        '"thesis_ratio": 1 / f["thesis_ratio"], "ratio": iv.mean,',
+        (REPORT,),
+    ),
 ]
 
 

@@ -119,6 +119,7 @@ def test_compare_writes_every_output(tmp_path, capsys):
     doc = json.loads((out / "results.json").read_text())
     assert doc["versions"]["mujoco"] and doc["settings"]["speeds_kmh"] == [60.0]
     assert len(doc["rows"]) == 3
+    assert doc["findings"] == []  # no thesis table for this road
     assert {"stop_hits", "overtravel_max_m", "liftoff_rl"} <= set(rows[0])
     summary = (out / "summary.md").read_text()
     assert "short_c, 60 km/h" in summary and "| STFT |" in summary

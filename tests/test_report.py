@@ -255,6 +255,12 @@ def test_takeaways_state_what_a_crafted_result_set_holds():
         " to +10 % (lower on 1 of 2 scenarios); its peak force e_c 900 N to 1200 N.",
         "- FRS against passive: VDV_v −10 % to −8 % (lower on 2 of 2 scenarios), σ_Fz −3 % to"
         " +3 % (lower on 1 of 2 scenarios); its peak force e_c 900 N.",
+        # the passive car over Tables 6.5 and 6.6's Nominal: a_peak 10/13.896 and 10/10.66,
+        # VDV_v 5/7.867 and 5/5.577, VDV_ms 0.05/0.0703 and 0.05/0.0443, σ_Fz 0.3/0.346 and
+        # 0.3/0.413; geometric means of each pair
+        "- The passive car against the thesis's (ours ÷ thesis, geometric mean and range over"
+        " 2 scenarios): a_peak 0.82 (0.72–0.94), VDV_v 0.75 (0.64–0.90), VDV_ms 0.90"
+        " (0.71–1.13), σ_Fz 0.79 (0.73–0.87).",
         "- Lowest VDV_v of the 2 scenarios: UNS on 2.",
         "- Of the thesis's better/worse-than-passive findings, 10 of 12 are reproduced on runs"
         " without a major doubt (14 of 16 on all runs).",
@@ -263,6 +269,23 @@ def test_takeaways_state_what_a_crafted_result_set_holds():
         "- 1 of 6 runs carries a major doubt (all at 60 km/h; a wheel in the air): their thesis"
         " findings are counted apart.",
     ]
+
+
+def test_results_json_findings_are_one_per_law_scenario_and_kpi():
+    from unsprung.study.report.summary import study_findings
+
+    rows = []
+    for speed in (10.0, 60.0):
+        rows += [_row("passive", speed_kmh=speed),
+                 _row("uns", 0.9, speed_kmh=speed, sigma_fz=0.33, liftoff_rl=0.3)]  # fmt: skip
+    found = study_findings(rows)
+    assert len(found) == 2 * 4  # two scenarios × four KPIs, UNS only
+    f = next(x for x in found if x["speed_kmh"] == 60.0 and x["kpi"] == "sigma_fz")
+    # Table 6.6: UNS σ_Fz 0.444 against Nominal's 0.413, worse; ours 0.33 / 0.3 = 1.1, worse
+    assert f["controller"] == "uns" and f["thesis_better"] is False
+    assert f["thesis_ratio"] == pytest.approx(0.444 / 0.413)
+    assert f["ratio"] == pytest.approx(1.1) and f["seeds"] == 1
+    assert f["verdict"] == "reproduced" and f["doubtful"] is True  # a wheel in the air 30 %
 
 
 def test_with_seeds_a_law_is_lower_only_where_its_whole_interval_is():

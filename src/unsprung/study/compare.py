@@ -128,12 +128,14 @@ def _write_tables(
     from unsprung.study.ensemble import seed_means
     from unsprung.study.report.figures import write_figures
     from unsprung.study.report.html import to_html
-    from unsprung.study.report.summary import render_summary
+    from unsprung.study.report.summary import render_summary, study_findings
 
     out = settings.out
     write_text(out / "kpis.csv", csv_text(CSV_COLUMNS, rows))
     doc = {
         "rows": [{k: _json_value(v) for k, v in r.items()} for r in rows],
+        # the thesis's better/worse-than-passive findings, one per law × scenario × KPI
+        "findings": [{k: _json_value(v) for k, v in f.items()} for f in study_findings(rows)],
         "versions": facts.versions,
         "settings": {
             "roads": list(settings.roads),

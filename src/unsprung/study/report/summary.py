@@ -167,12 +167,7 @@ def _section(
     if "passive" in ran and len(ran) > 1:  # the figure figures.figure_png draws
         lines += [f"![{road}, {speed:g} km/h](fig_{road}_{speed:g}.png)", ""]
     lines += [f"![time histories and spectra](fig_{road}_{speed:g}_signals.png)", ""]
-    ours = ours_table(group)
-    found = findings(ours, thesis[1], ratios) if thesis else []
-    for f in found:
-        f.update(road=road, speed_kmh=speed)
-        runs = (group["passive"], group[ROW_CONTROLLER[f["controller"]]])
-        f["doubtful"] = any(doubt_of(r).major for r in runs)
+    found = case_findings(road, speed, group, ratios)
     if found:
         lines.append(f"Thesis findings (better/worse than passive): {_counts(found)}.")
         for kind in ("contradicted", UNDECIDED):
@@ -208,6 +203,40 @@ def _seat_table(group: dict[str, dict]) -> list[str]:
         markdown_table(headers, rows),
         "",
     ]
+
+
+def case_findings(road: str, speed: float, group: dict[str, dict], ratios=None) -> list[dict]:
+    """The thesis's findings of one road and speed (:func:`findings`), each with its road,
+    speed and whether a run it compares has a major doubt (``doubtful``)."""
+    thesis = full_car_table(road, speed)
+    found = findings(ours_table(group), thesis[1], ratios) if thesis else []
+    for f in found:
+        f.update(road=road, speed_kmh=speed)
+        runs = (group["passive"], group[ROW_CONTROLLER[f["controller"]]])
+        f["doubtful"] = any(doubt_of(r).major for r in runs)
+    return found
+
+
+def study_findings(rows: list) -> list[dict]:
+    """Every thesis finding of a comparison's rows (every seed), for ``results.json``: the
+    controller (registry name), road, speed, KPI, the thesis's direction, our ratio to
+    passive with its 95 % interval over seeds, the verdict and the doubt."""
+    from unsprung.study.columns import ROW_KEYS
+
+    ratios = paired_ratios(rows, FINDING_KEYS)
+    out = []
+    for (road, speed), group in by_case(seed_means(rows, ROW_KEYS)).items():
+        per = {c: ratios.get((road, speed, c), {}) for c in group}
+        for f in case_findings(road, speed, group, per):
+            iv = f["interval"]
+            out.append({
+                "controller": ROW_CONTROLLER[f["controller"]], "road": road, "speed_kmh": speed,
+                "kpi": f["kpi"], "thesis_better": f["thesis_better"],
+                "thesis_ratio": f["thesis_ratio"], "ratio": iv.mean, "ratio_low": iv.low,
+                "ratio_high": iv.high, "seeds": iv.n, "verdict": f["verdict"],
+                "doubtful": f["doubtful"],
+            })  # fmt: skip
+    return out
 
 
 def _normalised_table(group, ran, thesis, ratios) -> list[str]:

@@ -72,10 +72,39 @@ def takeaways(rows: list, found: list[dict], display=lambda c: c) -> list[str]:
         sentence = law_sentence(law, display(law), intervals, e_c)
         if sentence:
             out.append(sentence)
+    out += _passive_gap(means)
     out += _most_comfortable(means, display)
     out += _thesis(found, display)
     out += _doubt(means)
     return out
+
+
+def _passive_gap(means: list[dict]) -> list[str]:
+    """Our passive car over the thesis's (Tables 6.1–6.8): per KPI the geometric mean and
+    the range of ours ÷ thesis over the scenarios it tabulates."""
+    from unsprung.study.thesis import COLUMNS, full_car_table
+
+    ratios: dict[str, list[float]] = {k: [] for k in NAMES}
+    for r in means:
+        table = full_car_table(r["road"], r["speed_kmh"]) if r["controller"] == "passive" else None
+        if not table:
+            continue
+        for k in NAMES:
+            theirs = table[1]["Nominal"][COLUMNS.index(k)]
+            if isinstance(r.get(k), float) and math.isfinite(r[k]) and theirs:
+                ratios[k].append(r[k] / theirs)
+    if not any(ratios.values()):
+        return []
+    parts = []
+    for k, values in ratios.items():
+        if values:
+            mean = math.exp(sum(map(math.log, values)) / len(values))
+            parts.append(f"{NAMES[k]} {mean:.2f} ({min(values):.2f}–{max(values):.2f})")
+    n = max(len(v) for v in ratios.values())
+    return [
+        f"The passive car against the thesis's (ours ÷ thesis, geometric mean and range over"
+        f" {n} scenarios): " + ", ".join(parts) + "."
+    ]
 
 
 def _most_comfortable(means: list[dict], display) -> list[str]:
