@@ -338,3 +338,88 @@ def test_a_comparison_keys_its_tables_on_the_registered_names(tmp_path):
     assert main(argv) == 0
     rows = list(csv.DictReader((out / "kpis.csv").open()))
     assert [r["controller"] for r in rows] == ["passive"]
+
+
+def _random_states(n=400, corners=4, seed=5):
+    rng = np.random.default_rng(seed)
+    zs_dot = rng.normal(0.0, 0.2, (n, corners))
+    w = 2 * np.pi * np.exp(rng.uniform(np.log(0.3), np.log(30.0), (n, corners)))
+    zs_ddot = w * zs_dot * rng.choice([-1.0, 1.0], (n, corners))
+    zu_dot = rng.normal(0.0, 0.5, (n, corners))
+    zeros = np.zeros((n, corners))
+    return CornerState(zs_dot, zs_ddot, zu_dot, zeros, zeros, zeros, zeros)
+
+
+def test_frs_variant_at_its_defaults_is_frs_and_each_switch_does_what_it_says():
+    # the diagnostic FRS variants of the forensics study: at the defaults the same forces
+    # as frs to the bit; each switch changes the law in the one way it names, checked
+    # against frs's own selector on the same states
+    corners = [IWM] * 4
+    state = _random_states()
+    n = state.zs_dot.shape[0]
+    frs = build_controller("frs", corners)
+    frs.reset(n, 1e-3)
+    base = frs(state).copy()
+    sh = laws.frs_selects_skyhook(state.zs_dot, state.zs_ddot, frs.crossovers)
+
+    def force(**params):
+        ctrl = build_controller("frs-variant", corners, **params)
+        ctrl.reset(n, 1e-3)
+        return ctrl(state), ctrl
+
+    np.testing.assert_array_equal(force()[0], base)
+    swapped, ctrl = force(swap_modes=True)  # UNS where SH was chosen, and back
+    np.testing.assert_array_equal(ctrl.mode, sh)
+    np.testing.assert_array_equal(
+        swapped, np.where(~sh, laws.skyhook(state.zs_dot, frs.c_a), laws.uns(state.zu_dot, frs.c_a))
+    )
+    signed, _ = force(uns_sign=-1.0)  # F = +c_a ż_u in UNS
+    np.testing.assert_array_equal(signed, np.where(sh, base, -base))
+    # the crossovers' figures read as rad/s: the selector of crossovers 2π lower
+    as_rad, _ = force(hz_as_rad=True)
+    sh_low = laws.frs_selects_skyhook(state.zs_dot, state.zs_ddot, frs.crossovers / (2 * np.pi))
+    np.testing.assert_array_equal(
+        as_rad,
+        np.where(sh_low, laws.skyhook(state.zs_dot, frs.c_a), laws.uns(state.zu_dot, frs.c_a)),
+    )
+    # on the body's heave: every corner of a car in the same mode, that of the mean signals
+    _, cog = force(selector="cog")
+    assert np.all(cog.mode == cog.mode[:, :1])
+    heave = laws.frs_selects_skyhook(state.zs_dot.mean(axis=1, keepdims=True),
+                                     state.zs_ddot.mean(axis=1, keepdims=True),
+                                     frs.crossovers[:1])  # fmt: skip
+    np.testing.assert_array_equal(cog.mode[:, 0], ~heave[:, 0])
+    with pytest.raises(ValueError, match="selector"):
+        build_controller("frs-variant", corners, selector="body")
+
+
+def test_frs_variant_filters_holds_and_rate_limits_its_steps():
+    corners = [IWM]
+    dt = 1e-3
+    ctrl = build_controller("frs-variant", corners, rate_limit_n_per_s=1000.0)
+    ctrl.reset(1, dt)
+    big = CornerState(*(np.full((1, 1), v) for v in (2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)))
+    # SH on ż_s = 2 m/s asks for −1600 N; the force moves by 1000 N/s × 1 ms = 1 N a step
+    steps = [float(ctrl(big)[0, 0]) for _ in range(5)]
+    np.testing.assert_allclose(steps, [-1.0, -2.0, -3.0, -4.0, -5.0])
+    # held at 100 Hz on a 1 kHz loop: the selector's inputs change every 10th step only
+    held = build_controller("frs-variant", corners, hold_hz=100.0)
+    held.reset(1, dt)
+    modes = []
+    for k in range(30):
+        # a 0.3 Hz vibration (below f1 = 1.75 Hz: SH), then from step 5 a 5 Hz one (between
+        # f1 and f2 = 8.7 Hz: UNS) — the hold sees the change at step 10, not at 5
+        w = 2 * np.pi * (0.3 if k < 5 else 5.0)
+        s = CornerState(*(np.full((1, 1), v) for v in (1.0, w, 0.0, 0.0, 0.0, 0.0, 0.0)))
+        held(s)
+        modes.append(int(held.mode[0, 0]))
+    assert len(set(modes[:10])) == 1 and modes[10] != modes[9] and len(set(modes[10:])) == 1
+    # a first-order low-pass of the selector's inputs: a step in z̈_s reaches it as
+    # 1 − exp(−2π f_c t): at f_c = 10 Hz after 16 ms, 63 % of the way
+    lp = build_controller("frs-variant", corners, lowpass_hz=10.0)
+    lp.reset(1, dt)
+    lp(CornerState(*(np.full((1, 1), v) for v in (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))))
+    for _ in range(16):
+        lp(CornerState(*(np.full((1, 1), v) for v in (1.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0))))
+    expected = 100.0 * (1 - np.exp(-2 * np.pi * 10.0 * 16e-3))
+    assert lp._filtered[1][0, 0] == pytest.approx(expected, rel=1e-9)

@@ -10,6 +10,7 @@ shape ``(n_sim, n_corner)`` and leaves ``mode`` (an integer per corner, named by
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -317,6 +318,73 @@ class FRSPrinted(MixedSkyhookUNS):
     def select_skyhook(self, s):
         faster = [laws.faster_than(s.zs_dot, s.zs_ddot, self._omega[:, i]) for i in range(3)]
         return faster[0] | (~faster[1] & faster[2])
+
+
+class FRSVariant(FRSMixed):
+    """FRS built in one of the ways a Simulink/CarMaker model could differ from the text — a
+    diagnostic for the question why the thesis's FRS was worse than passive.
+
+    Each parameter at its default gives :class:`FRSMixed` exactly: ``selector`` ``"cog"``
+    feeds every corner's selector the body's heave (the mean of the four corners) instead
+    of its own signals; ``swap_modes`` applies UNS where the band logic says SH and back;
+    ``hz_as_rad`` takes the crossovers in Hz as rad/s (2π lower); ``lowpass_hz`` filters the
+    selector's inputs with a first-order low-pass; ``hold_hz`` samples and holds them at
+    that rate; ``rate_limit_n_per_s`` limits how fast the force may change (a switch no
+    longer jumps); ``uns_sign`` −1 is a sign error in the UNS branch (``+c_a ż_u``).
+    """
+
+    def __init__(self, corners, **params):
+        super().__init__(corners, **params)
+        if params.get("selector", "corner") not in ("corner", "cog"):
+            raise ValueError(f"selector must be 'corner' or 'cog', got {params['selector']!r}")
+        if params.get("hz_as_rad"):
+            self._omega2 = self.crossovers**2  # the Hz figures read as rad/s
+
+    def reset(self, n_sim, dt_control, mode=None, f_est=None):
+        super().reset(n_sim, dt_control, mode, f_est)
+        shape = (n_sim, self.n_corner)
+        self._filtered = None  # the selector's (ż_s, z̈_s) after the low-pass, from the first step
+        self._held = (np.zeros(shape), np.zeros(shape))
+        self._since_hold = math.inf
+        self._last_force = np.zeros(shape)
+
+    def _selector_inputs(self, s):
+        zs_dot, zs_ddot = s.zs_dot, s.zs_ddot
+        if self.params.get("selector") == "cog":
+            zs_dot = np.repeat(zs_dot.mean(axis=-1, keepdims=True), self.n_corner, axis=-1)
+            zs_ddot = np.repeat(zs_ddot.mean(axis=-1, keepdims=True), self.n_corner, axis=-1)
+        cutoff = self.params.get("lowpass_hz")
+        if cutoff:
+            a = 1.0 - math.exp(-2 * math.pi * cutoff * self.dt_control)  # exact first order
+            if self._filtered is None:
+                self._filtered = (zs_dot.copy(), zs_ddot.copy())
+            v, acc = self._filtered
+            v += a * (zs_dot - v)
+            acc += a * (zs_ddot - acc)
+            zs_dot, zs_ddot = v, acc
+        rate = self.params.get("hold_hz")
+        if rate:
+            self._since_hold += self.dt_control
+            if self._since_hold >= 1.0 / rate - 1e-12:
+                self._held = (zs_dot.copy(), zs_ddot.copy())
+                self._since_hold = 0.0
+            zs_dot, zs_ddot = self._held
+        return zs_dot, zs_ddot
+
+    def force(self, s):
+        zs_dot, zs_ddot = self._selector_inputs(s)
+        use_sh = laws.frs_selects_skyhook_omega2(zs_dot, zs_ddot, self._omega2)
+        if self.params.get("swap_modes"):
+            use_sh = ~use_sh
+        self.mode[...] = ~use_sh
+        uns = self.params.get("uns_sign", 1.0) * s.zu_dot
+        force = self._neg_c_a * np.where(use_sh, s.zs_dot, uns)
+        limit = self.params.get("rate_limit_n_per_s")
+        if limit:
+            step = limit * self.dt_control
+            force = self._last_force + np.clip(force - self._last_force, -step, step)
+            self._last_force = force
+        return force
 
 
 class STFTMixed(MixedSkyhookUNS):

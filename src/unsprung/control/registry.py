@@ -222,6 +222,24 @@ LAWS: dict[str, LawSpec] = {
             {"crossovers_hz": _QC_CROSS},
         ),
         LawSpec(
+            "frs-variant",
+            c.FRSVariant,
+            "mixed",
+            "diagnostic: FRS built as the thesis's model might have differed from its text"
+            " (docs/study-frs-forensics.md)",
+            ("zs_dot", "zs_ddot", "zu_dot"),
+            {
+                "crossovers_hz": _CROSS,
+                "selector": Param("corner", "-", "the selector's signals: 'corner' or 'cog'"),
+                "swap_modes": Param(False, "-", "UNS where the band logic says SH, and back"),
+                "hz_as_rad": Param(False, "-", "the crossovers in Hz taken as rad/s"),
+                "lowpass_hz": Param(None, "Hz", "first-order low-pass of the selector's inputs"),
+                "hold_hz": Param(None, "Hz", "sample-and-hold rate of the selector's inputs"),
+                "rate_limit_n_per_s": Param(None, "N/s", "largest rate of change of the force"),
+                "uns_sign": Param(1.0, "-", "sign of the UNS branch (−1: F = +c_a ż_u)"),
+            },
+        ),
+        LawSpec(
             "stft-qc",
             c.STFTMixed,
             "mixed",
