@@ -34,11 +34,12 @@ ALL_NAMES = [
 
 
 def test_registry_has_every_cli_name():
-    # the sixteen laws of the thesis, the thesis-crossover variants, the eq. 4.16 diagnostic
-    # and the laws beyond the thesis
+    # the sixteen laws of the thesis, the thesis-crossover variants, the eq. 4.16 and FRS
+    # forensics diagnostics and the laws beyond the thesis
     beyond = ["sh-uns-gh", "blend", "mixed-lp", "h2"]
-    assert sorted(law_names()) == sorted([*ALL_NAMES, "frs-qc", "stft-qc", "frs-printed", *beyond])
-    for name in [*ALL_NAMES, *beyond]:
+    diagnostics = ["frs-qc", "stft-qc", "frs-printed", "frs-variant"]
+    assert sorted(law_names()) == sorted([*ALL_NAMES, *diagnostics, *beyond])
+    for name in [*ALL_NAMES, *beyond, "frs-variant"]:
         spec = get_law(name)
         for p in spec.params.values():
             assert p.unit and p.description
