@@ -274,8 +274,8 @@ MUTANTS: list[Mutant] = [
         "ctrl-mixed-mode-inverted",
         "mixed SH/UNS controllers record mode SH where they apply UNS and vice versa",
         CONTROLLERS,
-        "self.mode[...] = ~use_sh",
-        "self.mode[...] = use_sh",
+        "use_sh = self.select_skyhook(s)\n        self.mode[...] = ~use_sh",
+        "use_sh = self.select_skyhook(s)\n        self.mode[...] = use_sh",
         (CONTROL, LAW_TABLES),
     ),
     Mutant(
@@ -1522,6 +1522,30 @@ MUTANTS: list[Mutant] = [
         '"thesis_ratio": f["thesis_ratio"], "ratio": iv.mean,',
         '"thesis_ratio": 1 / f["thesis_ratio"], "ratio": iv.mean,',
         (REPORT,),
+    ),
+    Mutant(
+        "frs-variant-swap-ignored",
+        "frs-variant's swap_modes does nothing",
+        CONTROLLERS,
+        '        if self.params.get("swap_modes"):\n            use_sh = ~use_sh\n',
+        "",
+        (CONTROL,),
+    ),
+    Mutant(
+        "frs-variant-hold-every-step",
+        "frs-variant's sample-and-hold takes a new sample every step",
+        CONTROLLERS,
+        "if self._since_hold >= 1.0 / rate - 1e-12:",
+        "if True:",
+        (CONTROL,),
+    ),
+    Mutant(
+        "frs-variant-lowpass-rate",
+        "frs-variant's low-pass coefficient uses the cut-off in rad/s as Hz (2π too fast)",
+        CONTROLLERS,
+        "a = 1.0 - math.exp(-2 * math.pi * cutoff * self.dt_control)",
+        "a = 1.0 - math.exp(-4 * math.pi**2 * cutoff * self.dt_control)",
+        (CONTROL,),
     ),
 ]
 

@@ -37,7 +37,7 @@ def test_registry_has_every_cli_name():
     # the sixteen laws of the thesis, the thesis-crossover variants, the eq. 4.16 and FRS
     # forensics diagnostics and the laws beyond the thesis
     beyond = ["sh-uns-gh", "blend", "mixed-lp", "h2"]
-    diagnostics = ["frs-qc", "stft-qc", "frs-printed", "frs-variant"]
+    diagnostics = ["frs-qc", "stft-qc", "frs-printed", "frs-variant", "frs-thesis"]
     assert sorted(law_names()) == sorted([*ALL_NAMES, *diagnostics, *beyond])
     for name in [*ALL_NAMES, *beyond, "frs-variant"]:
         spec = get_law(name)
@@ -374,8 +374,15 @@ def test_frs_variant_at_its_defaults_is_frs_and_each_switch_does_what_it_says():
     np.testing.assert_array_equal(
         swapped, np.where(~sh, laws.skyhook(state.zs_dot, frs.c_a), laws.uns(state.zu_dot, frs.c_a))
     )
-    signed, _ = force(uns_sign=-1.0)  # F = +c_a ż_u in UNS
+    signed, _ = force(uns_sign=-1.0)  # F = +c_a ż_u in UNS: Groundhook there
     np.testing.assert_array_equal(signed, np.where(sh, base, -base))
+    np.testing.assert_array_equal(
+        signed, np.where(sh, base, laws.groundhook(state.zu_dot, frs.c_a))
+    )
+    # frs-thesis is that build, registered
+    thesis = build_controller("frs-thesis", corners)
+    thesis.reset(n, 1e-3)
+    np.testing.assert_array_equal(thesis(state), signed)
     # the crossovers' figures read as rad/s: the selector of crossovers 2π lower
     as_rad, _ = force(hz_as_rad=True)
     sh_low = laws.frs_selects_skyhook(state.zs_dot, state.zs_ddot, frs.crossovers / (2 * np.pi))

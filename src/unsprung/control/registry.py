@@ -240,6 +240,19 @@ LAWS: dict[str, LawSpec] = {
             },
         ),
         LawSpec(
+            "frs-thesis",
+            c.FRSVariant,
+            "mixed",
+            "FRS as the thesis's results behave: its UNS branch's sign flipped (F = +c_a ż_u,"
+            " Groundhook), the one build of docs/study-frs-forensics.md that is worse than"
+            " passive in VDV_v on 8 of 8 scenarios with σ_Fz near passive's, as the thesis's FRS",
+            ("zs_dot", "zs_ddot", "zu_dot"),
+            {
+                "crossovers_hz": _CROSS,
+                "uns_sign": Param(-1.0, "-", "sign of the UNS branch (−1: F = +c_a ż_u)"),
+            },
+        ),
+        LawSpec(
             "stft-qc",
             c.STFTMixed,
             "mixed",
