@@ -97,11 +97,17 @@ def thesis_ratios(road: str, speed: float) -> dict[str, float] | None:
     return {k: frs[COLUMNS.index(k)] / nominal[COLUMNS.index(k)] for k in KPIS}
 
 
-def summary_rows(data: dict) -> list[tuple]:
-    """Per variant: the criterion's counts, E and the findings reproduced."""
+def doubtful_cases(rows: list[dict]) -> set[tuple]:
+    """The scenarios (road, speed) where a run of the sweep has a major doubt."""
+    return {(_road(r), float(r["speed_kmh"])) for r in rows if r.get("doubt") == "major"}
+
+
+def summary_rows(data: dict, doubtful: set = frozenset()) -> list[tuple]:
+    """Per variant: the criterion's counts, E, the findings reproduced, and VDV_v's count on
+    the scenarios without a major doubt."""
     out = []
     for name, cases in data.items():
-        worse = in_range = reproduced = decided = 0
+        worse = in_range = reproduced = decided = worse_sound = n_sound = 0
         logs = []
         for (road, speed), kpis in cases.items():
             theirs = thesis_ratios(road, speed)
@@ -109,6 +115,9 @@ def summary_rows(data: dict) -> list[tuple]:
                 continue
             means = {k: interval(v) for k, v in kpis.items()}
             worse += means["vdv_v"].mean > 1.0
+            if (road, speed) not in doubtful:
+                n_sound += 1
+                worse_sound += means["vdv_v"].mean > 1.0
             in_range += THESIS_SIGMA_RANGE[0] <= means["sigma_fz"].mean <= THESIS_SIGMA_RANGE[1]
             for k in KPIS:
                 logs.append(abs(math.log(means[k].mean / theirs[k])))
@@ -117,22 +126,27 @@ def summary_rows(data: dict) -> list[tuple]:
                 reproduced += found == REPRODUCED
         n = len(cases)
         error = sum(logs) / len(logs) if logs else math.nan
-        out.append((name, worse, in_range, n, error, reproduced, decided))
+        out.append((name, worse, in_range, n, error, reproduced, decided, worse_sound, n_sound))
     return out
 
 
 def page_text(rows: list[dict]) -> str:
     data = paired(rows)
-    summary = summary_rows(data)
+    doubtful = doubtful_cases(rows)
+    summary = summary_rows(data, doubtful)
     lines = [
-        "| variant | VDV_v worse than passive | σ_Fz in 0.96–1.12 of passive | E against the"
-        " thesis's FRS | thesis FRS findings reproduced |",
-        "| --- | --- | --- | --- | --- |",
-        "| *thesis FRS (Tables 6.1–6.8)* | *8 of 8* | *8 of 8* | — | — |",
+        "| variant | VDV_v worse than passive | … on scenarios without a major doubt | σ_Fz in"
+        " 0.96–1.12 of passive | E against the thesis's FRS | thesis FRS findings reproduced |",
+        "| --- | --- | --- | --- | --- | --- |",
+        "| *thesis FRS (Tables 6.1–6.8)* | *8 of 8* | — | *8 of 8* | — | — |",
     ]
-    for name, worse, in_range, n, error, reproduced, decided in summary:
-        lines.append(f"| {name} | {worse} of {n} | {in_range} of {n} | {error:.3f} |"
-                     f" {reproduced} of {decided} decided |")  # fmt: skip
+    for name, worse, in_range, n, error, reproduced, decided, w_s, n_s in summary:
+        lines.append(f"| {name} | {worse} of {n} | {w_s} of {n_s} | {in_range} of {n} |"
+                     f" {error:.3f} | {reproduced} of {decided} decided |")  # fmt: skip
+    if doubtful:
+        where = ", ".join(f"{r.removeprefix('gerotek_')} {v:g} km/h" for r, v in sorted(doubtful))
+        lines += ["", f"Scenarios with a major doubt (a run in them, README, Metrics, Doubt):"
+                      f" {where}."]  # fmt: skip
     lines += ["", *_detail(data), ""]
     hits = [s for s in summary if s[1] >= 6 and s[2] >= 6]
     if hits:
