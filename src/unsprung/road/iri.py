@@ -21,6 +21,7 @@ the one before (the bands' geometric means are ISO 8608's class means).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -74,13 +75,40 @@ def rectified_slope(profile: np.ndarray, dx_m: float, speed_mps: float = IRI_SPE
     phi, gamma_y, gamma_rate = e[:4, :4], e[:4, 4], e[:4, 5]
     n0 = min(len(y) - 1, max(1, int(round(START_LENGTH_M / dx_m))))
     slope = (y[n0] - y[0]) / (n0 * dx_m)
-    x = np.array([y[0], slope * speed_mps, y[0], slope * speed_mps])
-    out = np.empty(len(y) - 1)
-    for k in range(len(y) - 1):
+    x0 = np.array([y[0], slope * speed_mps, y[0], slope * speed_mps])
+    return _golden_car_steps(y, dt, x0, phi, gamma_y, gamma_rate) / speed_mps
+
+
+def _golden_car_steps(y, dt, x, phi, gamma_y, gamma_rate) -> np.ndarray:
+    """|ż_s − ż_u| after each step of the exact recursion (compiled: a profile of a few
+    kilometres at 10 mm is 10⁵ steps)."""
+    return _compiled()(y, dt, x.copy(), phi, gamma_y, gamma_rate)
+
+
+def _steps(y, dt, x, phi, gamma_y, gamma_rate):
+    """``x ← Φ x + Γ_y y_k + Γ_r (y_{k+1} − y_k)/dt`` over the profile: ``|ż_s − ż_u|``
+    after each step, m/s. ``x`` (4,) is the start state, overwritten."""
+    n = y.shape[0] - 1
+    out = np.empty(n)
+    new = np.empty(4)
+    for k in range(n):
         rate = (y[k + 1] - y[k]) / dt
-        x = phi @ x + gamma_y * y[k] + gamma_rate * rate
-        out[k] = abs(x[1] - x[3]) / speed_mps
+        for i in range(4):
+            acc = gamma_y[i] * y[k] + gamma_rate[i] * rate
+            for j in range(4):
+                acc += phi[i, j] * x[j]
+            new[i] = acc
+        x[:] = new
+        out[k] = abs(x[1] - x[3])
     return out
+
+
+@functools.cache
+def _compiled():
+    """:func:`_steps` compiled by numba (imported here: the command line stays light)."""
+    import numba
+
+    return numba.njit(cache=True, nogil=True)(_steps)
 
 
 def iri(profile: np.ndarray, dx_m: float, smooth: bool = True) -> float:
