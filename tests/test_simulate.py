@@ -26,13 +26,18 @@ pytestmark = pytest.mark.xdist_group("simulate")
 
 @pytest.fixture(scope="module")
 def gerotek_runs():
-    # one batch of the 16 runs (a run does not depend on its batch: test_determinism.py),
-    # so the per-step work outside MuJoCo is paid once, not once per road and speed
+    # one batch (a run does not depend on its batch: test_determinism.py), so the per-step
+    # work outside MuJoCo is paid once, not once per road and speed: passive everywhere, UNS
+    # at 60 km/h (the wheels in the air: traction control and the landing under an active
+    # law) and on fatigue at 10 km/h (the spectra's test) — a UNS run at 10 km/h is six of
+    # a 60 km/h run's steps and adds nothing the others do not check
     keys = [(name, speed) for name in GEROTEK for speed in (10.0, 60.0)]
     roads = {name: load_road(name) for name in GEROTEK}
-    cases = [Case(roads[n], v, c) for n, v in keys for c in ("passive", "uns")]
-    runs = simulate_cases(cases)
-    return {key: runs[2 * i : 2 * i + 2] for i, key in enumerate(keys)}
+    laws = {k: ("passive", "uns") if k[1] == 60.0 or k[0] == "gerotek_fatigue" else ("passive",)
+            for k in keys}  # fmt: skip
+    cases = [Case(roads[n], v, c) for (n, v) in keys for c in laws[n, v]]
+    runs = iter(simulate_cases(cases))
+    return {key: [next(runs) for _ in laws[key]] for key in keys}
 
 
 @pytest.mark.parametrize("name", GEROTEK)
