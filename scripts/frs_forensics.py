@@ -18,11 +18,10 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 import sys
 from pathlib import Path
 
-from unsprung.fileio import write_text
+from unsprung.fileio import write_marked_block
 from unsprung.study.ensemble import REPRODUCED, interval, verdict
 from unsprung.study.thesis import COLUMNS, full_car_table
 
@@ -54,7 +53,6 @@ SIGN_ERROR_READING = (
     " model alone."
     " It is registered as `frs-thesis`; `frs` stays the law the text describes."
 )
-MARK = re.compile(r"(<!-- frs-forensics -->\n)(.*?)(<!-- /frs-forensics -->)", re.S)
 
 
 def variant(row: dict) -> str:
@@ -196,10 +194,7 @@ def main(argv=None) -> int:
     text = page_text(pq.read_table(table).to_pylist())
     print(text)
     if args.write:
-        page = args.write.read_text(encoding="utf-8")
-        if not MARK.search(page):
-            raise SystemExit(f"frs_forensics: error: {args.write}: no frs-forensics markers")
-        write_text(args.write, MARK.sub(lambda m: m[1] + text + "\n" + m[3], page))
+        write_marked_block(args.write, "frs-forensics", text)
     return 0
 
 

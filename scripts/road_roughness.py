@@ -12,15 +12,12 @@ cycles/m), and the fit. With ``--write`` the table replaces the block between
 from __future__ import annotations
 
 import argparse
-import re
 import sys
 from pathlib import Path
 
-from unsprung.fileio import write_text
+from unsprung.fileio import write_marked_block
 from unsprung.road import load_road
 from unsprung.road.names import bundled_names
-
-MARK = re.compile(r"(<!-- roughness-table -->\n)(.*?)(<!-- /roughness-table -->)", re.S)
 
 
 def table() -> str:
@@ -45,10 +42,7 @@ def main(argv=None) -> int:
     text = table()
     print(text)
     if args.write:
-        page = args.write.read_text(encoding="utf-8")
-        if not MARK.search(page):
-            raise SystemExit(f"road_roughness: error: {args.write}: no roughness-table markers")
-        write_text(args.write, MARK.sub(lambda m: m[1] + text + "\n" + m[3], page))
+        write_marked_block(args.write, "roughness-table", text)
     return 0
 
 

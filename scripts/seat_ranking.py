@@ -16,16 +16,14 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import re
 import sys
 from pathlib import Path
 
-from unsprung.fileio import write_text
+from unsprung.fileio import write_marked_block
 from unsprung.study.columns import ROW_KEYS, doubt_of
 from unsprung.study.ensemble import seed_means
 from unsprung.study.report.summary import display_name
 
-MARK = re.compile(r"(<!-- seat-ranking -->\n)(.*?)(<!-- /seat-ranking -->)", re.S)
 MEASURES = (("vdv_v", "CoG VDV_v"), ("seat_driver_total_aw", "driver a_v"),
             ("seat_rear_total_aw", "rear a_v"))  # fmt: skip
 
@@ -111,10 +109,7 @@ def main(argv=None) -> int:
     text = tables(seed_means(doc["rows"], ROW_KEYS))  # with seeds, their means
     print(text)
     if args.write:
-        page = args.write.read_text(encoding="utf-8")
-        if not MARK.search(page):
-            raise SystemExit(f"seat_ranking: error: {args.write}: no seat-ranking markers")
-        write_text(args.write, MARK.sub(lambda m: m[1] + text + "\n" + m[3], page))
+        write_marked_block(args.write, "seat-ranking", text)
     return 0
 
 

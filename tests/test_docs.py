@@ -66,3 +66,15 @@ def test_readme_doubt_table_is_the_codes():
     block = re.search(r"<!-- doubt-table -->\n(.*?)\n<!-- /doubt-table -->", text, re.S)
     assert block, "README.md has no <!-- doubt-table --> block"
     assert block.group(1) == doubt_table(), "regenerate it: metrics.doubt.markdown_table()"
+
+
+def test_a_script_writes_its_table_between_its_markers_only(tmp_path):
+    from unsprung.errors import InputError
+    from unsprung.fileio import write_marked_block
+
+    page = tmp_path / "p.md"
+    page.write_text("intro\n<!-- t -->\nold\n<!-- /t -->\nafter\n")
+    write_marked_block(page, "t", "| a |\n| --- |")
+    assert page.read_text() == "intro\n<!-- t -->\n| a |\n| --- |\n<!-- /t -->\nafter\n"
+    with pytest.raises(InputError, match="no <!-- other -->"):
+        write_marked_block(page, "other", "x")

@@ -116,6 +116,28 @@ def write_text(path: str | os.PathLike, text: str) -> None:
         fh.write(text)
 
 
+def write_marked_block(path: str | os.PathLike, marker: str, text: str) -> None:
+    """Replace what stands between ``<!-- marker -->`` and ``<!-- /marker -->`` in the page
+    ``path`` with ``text`` (atomically): how the scripts write their tables into docs/.
+
+    Raises
+    ------
+    InputError
+        If the page has no such pair of markers.
+    """
+    import re
+
+    from unsprung.errors import InputError
+
+    pattern = re.compile(
+        rf"(<!-- {re.escape(marker)} -->\n)(.*?)(<!-- /{re.escape(marker)} -->)", re.S
+    )
+    page = Path(path).read_text(encoding="utf-8")
+    if not pattern.search(page):
+        raise InputError(f"{path}: no <!-- {marker} --> … <!-- /{marker} --> markers")
+    write_text(path, pattern.sub(lambda m: m[1] + text + "\n" + m[3], page))
+
+
 def write_bytes(path: str | os.PathLike, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically."""
     with atomic_write(path, "wb") as fh:
