@@ -22,11 +22,12 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from unsprung.metrics.quantities import CORNER_SUFFIXES
+
 NONE, MINOR, MAJOR = "none", "minor", "major"
 LEVELS = (NONE, MINOR, MAJOR)
 #: The marks the report's tables give a doubtful run.
 MARKS = {NONE: "", MINOR: "†", MAJOR: "⚠"}
-CORNERS = ("fl", "fr", "rl", "rr")
 
 
 @dataclass(frozen=True)
@@ -41,21 +42,36 @@ class DoubtRule:
     major_above: float
     meaning: str
     share: bool  # a share of time (shown in %) rather than a count
+    label: str  # the check in a sentence
 
     def threshold_text(self, above: float) -> str:
         if not math.isfinite(above):
             return "—"
         return f"> {100 * above:g} %" if self.share else f"> {above:g}"
 
+    def keys(self) -> list[str]:
+        """The run values the rule reads (one per wheel for ``{wheel}``)."""
+        if "{" not in self.key:
+            return [self.key]
+        return [self.key.format(wheel=w) for w in CORNER_SUFFIXES]
+
+    def names(self, reason: str) -> bool:
+        """Whether ``reason`` (``key=value``) is this rule's."""
+        return reason.partition("=")[0] in self.keys()
+
 
 RULES = (
-    DoubtRule(
-        "liftoff_{wheel}", 0.005, 0.05, "share of the scored time the wheel is off the road", True
-    ),
-    DoubtRule("stop_hits", 0.0, 2.0, "bump- and rebound-stop engagements, four corners", False),
-    DoubtRule("saturation", 0.0, 0.02, "share of corner-time at the actuator's force limit", True),
-    DoubtRule("bottoming_hits", 0.0, math.inf, "rim bottoming engagements, four tyres", False),
-)
+    DoubtRule("liftoff_{wheel}", minor_above=0.005, major_above=0.05, share=True,
+              meaning="share of the scored time the wheel is off the road",
+              label="a wheel in the air"),
+    DoubtRule("stop_hits", minor_above=0.0, major_above=2.0, share=False,
+              meaning="bump- and rebound-stop engagements, four corners", label="stop hits"),
+    DoubtRule("saturation", minor_above=0.0, major_above=0.02, share=True,
+              meaning="share of corner-time at the actuator's force limit",
+              label="actuator saturation"),
+    DoubtRule("bottoming_hits", minor_above=0.0, major_above=math.inf, share=False,
+              meaning="rim bottoming engagements, four tyres", label="rim bottoming"),
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -103,8 +119,7 @@ def assess(values: Mapping) -> Doubt:
     """The doubt of a run (or of the seed mean of runs) from its row of run values."""
     level, reasons = 0, []
     for rule in RULES:
-        keys = [rule.key.format(wheel=w) for w in CORNERS] if "{" in rule.key else [rule.key]
-        for key in keys:
+        for key in rule.keys():
             v = _value(values, key)
             if not v > rule.minor_above:  # NaN included
                 continue
@@ -136,3 +151,19 @@ def markdown_table() -> str:
         minor, major = r.threshold_text(r.minor_above), r.threshold_text(r.major_above)
         lines.append(f"| `{name}` | {r.meaning} | {minor} | {major} |")
     return "\n".join(lines)
+
+
+def checks_named(reasons) -> list[str]:
+    """The labels of the rules ``reasons`` name, in :data:`RULES`' order, each once."""
+    reasons = list(reasons)
+    return [rule.label for rule in RULES if any(rule.names(r) for r in reasons)]
+
+
+def thresholds_text() -> str:
+    """The thresholds of :data:`RULES` in one line, major then minor (for the report)."""
+    parts = []
+    for level, attr in ((MAJOR, "major_above"), (MINOR, "minor_above")):
+        each = [f"{r.label} {r.threshold_text(getattr(r, attr))}" for r in RULES
+                if math.isfinite(getattr(r, attr))]  # fmt: skip
+        parts.append(f"{level}: " + ", ".join(each))
+    return "; ".join(parts)

@@ -5,6 +5,7 @@ the differences between two studies' rows.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -84,9 +85,10 @@ class RunResult(Mapping):
     def status(self) -> str:
         return "ok" if self.ok else "failed"
 
-    @property
+    @functools.cached_property
     def doubt(self) -> Doubt:
-        """How far the run's KPIs can be trusted: :func:`unsprung.metrics.doubt.assess`."""
+        """How far the run's KPIs can be trusted: :func:`unsprung.metrics.doubt.assess`
+        (once: the tables are rewritten after every batch, two columns each time)."""
         return assess(self.values)
 
     def row(self) -> dict:

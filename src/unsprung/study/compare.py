@@ -18,7 +18,6 @@ import functools
 import math
 import os
 import time
-import uuid
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
@@ -37,14 +36,14 @@ from unsprung.study.progress import StudyProgress
 from unsprung.study.provenance import versions
 from unsprung.study.report.figures import signals_png
 from unsprung.study.report.signals import run_signals
+from unsprung.study.sweep.engine import Task as EngineTask
 from unsprung.study.sweep.engine import (
-    PROGRESS_TOPIC,
     cluster,
     progress_events,
+    progress_topic,
     run_tasks,
     worker_reporter,
 )
-from unsprung.study.sweep.engine import Task as EngineTask
 from unsprung.study.thesis import DEFAULT_CONTROLLERS, DEFAULT_ROADS, DEFAULT_SPEEDS
 from unsprung.tables import csv_text
 
@@ -309,7 +308,8 @@ def run_compare(settings: CompareSettings, progress: TextIO | None = None) -> Co
             expected[key] = expected.get(key, 0) + len(settings.controllers)
     merged = {"tasks": 0}
 
-    def merge(i, task, result):
+    def merge(i, result):
+        task = tasks[i]
         task_rows, steps, crossovers, signal_pngs = result
         for (road, speed), png in signal_pngs.items():
             write_bytes(out / f"fig_{road}_{speed:g}_signals.png", png)
@@ -340,9 +340,9 @@ def run_compare(settings: CompareSettings, progress: TextIO | None = None) -> Co
         if jobs == 1:
             for i, task in enumerate(tasks):
                 report = functools.partial(running, i)
-                merge(i, task, run_task(task, *args, progress=report, loaded=loaded))
+                merge(i, run_task(task, *args, progress=report, loaded=loaded))
         else:
-            _run_on_workers(tasks, args, config, jobs, merge, running)
+            _run_on_workers(tasks, args, jobs, merge, running)
     finally:
         if bar:
             bar.close()
@@ -352,12 +352,13 @@ def run_compare(settings: CompareSettings, progress: TextIO | None = None) -> Co
     return CompareResult(rows, out, time.perf_counter() - t0, facts.sim_steps, files)
 
 
-def _run_on_workers(tasks, args, config, jobs, merge, running) -> None:
-    """The batches on ``jobs`` worker processes, each reporting its progress as it runs."""
+def _run_on_workers(tasks, args, jobs, merge, running) -> None:
+    """The batches on ``jobs`` worker processes, each reporting its progress as it runs;
+    ``merge(i, result)`` as batch i's result arrives."""
     # one MuJoCo thread per worker process: the workers are the parallelism
-    controllers, vehicle, _, runs_dir = args
+    controllers, vehicle, config, runs_dir = args
     config = replace(config, nthread=1)
-    topic = f"{PROGRESS_TOPIC}-{uuid.uuid4().hex}"
+    topic = progress_topic()
     engine_tasks = [
         EngineTask(run_reported_task, (topic, i, task, controllers, vehicle, config, runs_dir),
                    _task_label(task), task.cost)
@@ -365,9 +366,7 @@ def _run_on_workers(tasks, args, config, jobs, merge, running) -> None:
     ]  # fmt: skip
     index = {id(t): i for i, t in enumerate(engine_tasks)}
     with cluster(workers=jobs) as client, progress_events(client, topic, running):
-        lost = run_tasks(
-            client, engine_tasks, lambda t, result: merge(index[id(t)], tasks[index[id(t)]], result)
-        )
+        lost = run_tasks(client, engine_tasks, lambda t, result: merge(index[id(t)], result))
     if lost:
         task, exc = lost[0]
         raise RuntimeError(f"{task.label}: {type(exc).__name__}: {exc}")

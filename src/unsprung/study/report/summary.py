@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from unsprung.metrics.doubt import MAJOR, MINOR, ratio_doubt
+from unsprung.metrics.doubt import MAJOR, MINOR, ratio_doubt, thresholds_text
 from unsprung.study.columns import RunResult, StudyFacts, doubt_of
 from unsprung.study.ensemble import (
     REPRODUCED,
@@ -39,13 +39,9 @@ LABELS = {
 }
 #: The KPIs' names alone (ratios, findings).
 NAMES = {"a_peak": "a_peak", "vdv_v": "VDV_v", "vdv_ms": "VDV_ms", "sigma_fz": "σ_Fz", "e_c": "e_c"}
-#: The marks' key, and the thresholds in brief (unsprung.metrics.doubt has the table).
+#: The marks' key, and the thresholds in brief (from unsprung.metrics.doubt's rules).
 DOUBT_KEY = "⚠ major doubt, † minor doubt"
-DOUBT_RULES = (
-    "major: a wheel in the air over 5 % of the scored time, 3 or more stop hits or the"
-    " actuator at its limit over 2 % of the time; minor: a wheel in the air over 0.5 %, one or"
-    " two stop hits, any saturation or rim bottoming"
-)
+DOUBT_RULES = thresholds_text()
 #: What a model is called in the tables: the thesis's label for its four laws, "passive" for
 #: its nominal car (one name throughout), the registry name for the others.
 DISPLAY = {"Nominal": "passive", "FRS": "FRS", "STFT": "STFT", "SH": "SH", "UNS": "UNS"}

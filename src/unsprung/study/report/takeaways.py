@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 
+from unsprung.metrics.doubt import checks_named
 from unsprung.study.columns import ROW_KEYS, doubt_of
 from unsprung.study.ensemble import CONTRADICTED, REPRODUCED, paired_ratios, run_ok, seed_means
 
@@ -148,15 +149,6 @@ def _thesis(found: list[dict], display) -> list[str]:
     return out
 
 
-#: What each check of a doubt is, in a sentence.
-CHECK_WORDS = {
-    "liftoff": "a wheel in the air",
-    "stop_hits": "stop hits",
-    "saturation": "actuator saturation",
-    "bottoming_hits": "rim bottoming",
-}
-
-
 def _doubt(means: list[dict]) -> list[str]:
     major = [r for r in means if doubt_of(r).major]
     what = "runs" if all(r.get("n_seeds", 1) == 1 for r in means) else "seed-mean results"
@@ -168,13 +160,7 @@ def _doubt(means: list[dict]) -> list[str]:
         if len(speeds) == 1
         else "at " + ", ".join(f"{s:g}" for s in speeds) + " km/h"
     )
-    checks = dict.fromkeys(
-        word
-        for r in major
-        for reason in doubt_of(r).reasons
-        for key, word in CHECK_WORDS.items()
-        if reason.startswith(key)
-    )
+    checks = checks_named(reason for r in major for reason in doubt_of(r).reasons)
     return [
         f"{len(major)} of {len(means)} {what} {'carries' if len(major) == 1 else 'carry'} a"
         f" major doubt ({where}; {', '.join(checks)}): their thesis findings are counted apart."

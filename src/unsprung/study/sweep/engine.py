@@ -20,6 +20,7 @@ import logging
 import os
 import signal
 import threading
+import uuid
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
@@ -35,8 +36,13 @@ WORKER_ENV = {
 
 
 #: The Dask event topic's prefix that tasks report their progress on (each study its own
-#: topic, so two studies on one scheduler do not hear each other).
+#: topic, :func:`progress_topic`, so two studies on one scheduler do not hear each other).
 PROGRESS_TOPIC = "unsprung-progress"
+
+
+def progress_topic() -> str:
+    """A topic of a study's own for its tasks' progress (:func:`progress_events`)."""
+    return f"{PROGRESS_TOPIC}-{uuid.uuid4().hex}"
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,6 @@ writes the same table as an uninterrupted one.
 from __future__ import annotations
 
 import platform
-import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,10 +20,10 @@ from unsprung.study.columns import DOUBT_COLUMNS
 from unsprung.study.progress import StudyProgress
 from unsprung.study.sweep.batch import kpi_columns, run_batch
 from unsprung.study.sweep.engine import (
-    PROGRESS_TOPIC,
     Task,
     cluster,
     progress_events,
+    progress_topic,
     run_tasks,
 )
 from unsprung.study.sweep.spec import Sweep, plan_batches, road_variant, run_id
@@ -104,7 +103,7 @@ def run_sweep(
     batches = plan_batches(todo, sweep.batch_size, length)
     # relative road files are found beside the spec: the workers get its absolute path
     where = str(sweep.path.resolve())
-    topic = f"{PROGRESS_TOPIC}-{uuid.uuid4().hex}"
+    topic = progress_topic()
     tasks = [
         Task(run_batch, (list(b.runs), where, 1, (topic, i)), _label(b.runs), b.cost)
         for i, b in enumerate(batches)
