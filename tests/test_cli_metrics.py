@@ -313,8 +313,11 @@ def test_a_run_agrees_with_quantities_computed_here_from_its_inputs(fatigue_trac
         assert ran[f"sigma_fz_{c}"] == pytest.approx(sigma, rel=1e-4), c
         e_c = np.max(np.abs(col[f"fc_{c}_n"][rows]))
         assert ran[f"e_c_{c}"] == pytest.approx(e_c, rel=1e-6), c  # the trace's 9 digits
+        f_rms = np.sqrt(np.mean(col[f"fc_{c}_n"][rows] ** 2))
+        assert ran[f"f_c_rms_{c}"] == pytest.approx(f_rms, rel=1e-6), c
         liftoff = np.mean(f_z < 0.02 * f_z0[c])
         # a sample within 1e-4 F_z0 of the threshold may fall either side: a few rows
         assert ran[f"liftoff_{c}"] == pytest.approx(liftoff, abs=5 / rows.size), c
     assert ran["sigma_fz"] == pytest.approx(np.mean(sigmas), rel=1e-4)
     assert ran["e_c"] > 0.0 and ran["liftoff_rl"] > 0.05  # the checks above had work to do
+    assert 0.0 < ran["f_c_rms"] < ran["e_c"]

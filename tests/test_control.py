@@ -36,7 +36,7 @@ ALL_NAMES = [
 def test_registry_has_every_cli_name():
     # the sixteen laws of the thesis, the thesis-crossover variants, the eq. 4.16 and FRS
     # forensics diagnostics and the laws beyond the thesis
-    beyond = ["sh-uns-gh", "blend", "mixed-lp", "h2"]
+    beyond = ["sh-uns-gh", "blend", "mixed-lp", "h2", "h2-preview", "sh-preview"]
     diagnostics = ["frs-qc", "stft-qc", "frs-printed", "frs-variant", "frs-thesis"]
     assert sorted(law_names()) == sorted([*ALL_NAMES, *diagnostics, *beyond])
     for name in [*ALL_NAMES, *beyond, "frs-variant"]:

@@ -14,6 +14,7 @@
 - :mod:`~unsprung.car.recorder`: a batch's record of every recorded step, in a temporary file;
 - :mod:`~unsprung.car.plant`: :class:`FullCarPlant`, a ``mujoco.batch`` of cars, sensing,
   actuation, driver, failure checks and the recorder;
+- :mod:`~unsprung.car.road_view`: the road ahead of the wheels, for a law with road preview;
 - :mod:`~unsprung.car.simulate`: ``simulate``, ``simulate_batch``, ``simulate_cases``;
 - :mod:`~unsprung.car.trace`: a run's :class:`Trace` and its KPIs (``run_kpis``);
 - :mod:`~unsprung.car.linear`: the linear 7-DOF car assembled from the compiled model, the

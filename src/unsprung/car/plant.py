@@ -523,6 +523,15 @@ class FullCarPlant:
             if self.errors[i] is None:
                 self.errors[i] = SimulationError(reason, t, i, self.run_label(i))
 
+    def road_view(self, rows: slice):
+        """The road ahead of the cars ``rows``, for a law with road preview
+        (:class:`unsprung.car.road_view.PlantRoadView`)."""
+        from unsprung.car.road_view import PlantRoadView
+
+        radius, tyre = self.info.wheel_radius, self.cfg.tyre
+        cars = range(*rows.indices(self.n_sim))
+        return PlantRoadView(self, rows, [surface_grid(self.roads[i], radius, tyre) for i in cars])
+
     def run_label(self, i: int) -> str:
         """Simulation ``i`` in words: its road, speed and controller."""
         controller = self.group_of(i).controller.name if self.groups else "?"

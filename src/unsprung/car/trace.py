@@ -356,11 +356,14 @@ def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
     for mode in ("SH", "UNS"):
         index = tr.mode_names.index(mode) if mode in tr.mode_names else -1
         out[f"{mode.lower()}_share"] = float(np.mean(tr.mode[sl] == index)) if index >= 0 else 0.0
-    for c, s, e, lo in zip(
-        CORNERS, sig.per_wheel, eff.per_wheel, tr.liftoff[sl].mean(axis=0), strict=True
+    f_rms = np.sqrt(np.mean(tr.f_c[sl] ** 2, axis=0))
+    out["f_c_rms"] = float(f_rms.mean())
+    for c, s, e, lo, f in zip(
+        CORNERS, sig.per_wheel, eff.per_wheel, tr.liftoff[sl].mean(axis=0), f_rms, strict=True
     ):
         out[f"sigma_fz_{c}"] = float(s)
         out[f"e_c_{c}"] = float(e)
         out[f"liftoff_{c}"] = float(lo)
+        out[f"f_c_rms_{c}"] = float(f)
     out.update(seat_kpis(tr, fs))
     return out

@@ -6,6 +6,11 @@
 - :mod:`~unsprung.control.estimators`: the STFT frequency estimator;
 - :mod:`~unsprung.control.lqr`: the LQR design;
 - :mod:`~unsprung.control.h2`: the H2-optimal full-state law on weighted comfort;
+- :mod:`~unsprung.control.preview`: optimal road preview for it (feedforward, cost, powers);
+- :mod:`~unsprung.control.road_ahead`: where a previewing law's road comes from (wheelbase,
+  a look-ahead sensor, the true road) as a delay chain;
+- :mod:`~unsprung.control.preview_laws`: the laws with road preview (``h2-preview``,
+  ``sh-preview``);
 - :mod:`~unsprung.control.loop`: the closed-loop step loop shared by the rig and the car;
 - :mod:`~unsprung.control.registry`: CLI names, parameters with units, sensed signals.
 """

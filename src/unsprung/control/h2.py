@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from unsprung.control import preview
 from unsprung.control.lqr import lqr_matrices
 from unsprung.linear.quarter_car import QuarterCar, check_stable, state_response
 from unsprung.metrics.kpi import BAND_COMFORT, BAND_ROAD_HOLDING
@@ -143,12 +144,20 @@ def augment(qc: QuarterCar, weighting: str) -> Augmented:
 
 @dataclass(frozen=True)
 class H2Design:
-    """One H2 design: the augmented plant and the gain ``K`` (``F_c = −K X``)."""
+    """One H2 design: the augmented plant and the gain ``K`` (``F_c = −K X``).
+
+    ``riccati`` is the Riccati solution ``P`` and ``r_total`` the input weight ``R = r_F +
+    q_c d_c²`` of the cost with its cross term (the road preview's feedforward is made of
+    them: :mod:`unsprung.control.preview`); ``q_c`` the comfort weight.
+    """
 
     plant: Augmented
     k: np.ndarray
     q_rh: float
     r_f: float
+    riccati: np.ndarray
+    r_total: float
+    q_c: float
 
     def closed_loop(self) -> np.ndarray:
         return self.plant.a - np.outer(self.plant.b, self.k)
@@ -195,7 +204,8 @@ def design_h2(qc: QuarterCar, weighting: str, q_c: float, q_rh: float, r_f: floa
     import scipy.linalg  # here: the law registry imports without scipy
 
     sol = scipy.linalg.solve_continuous_are(p.a, p.b[:, None], q, np.array([[r]]), s=n[:, None])
-    design = H2Design(p, (p.b @ sol + n) / r, float(q_rh), float(r_f))
+    k = (p.b @ sol + n) / r
+    design = H2Design(p, k, float(q_rh), float(r_f), sol, float(r), float(q_c))
     check_stable(design.closed_loop(), "h2 closed loop")
     return design
 
@@ -227,11 +237,38 @@ def _references(qc: QuarterCar, weighting: str) -> tuple[dict, dict]:
     return _output_powers(plant, zero), _output_powers(plant, uns_gain)
 
 
-def h2_indices(qc: QuarterCar, design: H2Design) -> dict[str, float]:
+def preview_powers(design: H2Design, preview_s: float) -> dict[str, float]:
+    """The design's comfort, road-holding and force powers with the optimal feedforward on
+    the road ``preview_s`` seconds ahead (:func:`unsprung.control.preview.output_powers`);
+    at 0 s the powers of the design alone."""
+    p = design.plant
+    rows = {
+        "comfort": (p.c_c - p.d_c * design.k, p.d_c),
+        "holding": (p.c_rh, 0.0),
+        "force": (-design.k, 1.0),
+    }
+    a_cl = design.closed_loop()
+    return preview.output_powers(a_cl, p.b, p.e, design.riccati, design.r_total, rows, preview_s)
+
+
+def preview_weights(design: H2Design, dt: float, n: int) -> np.ndarray:
+    """The design's feedforward weights (N/m) on the road heights ``z_r(t + j dt)``, j = 0 …
+    n (:func:`unsprung.control.preview.chain_weights`)."""
+    p = design.plant
+    a_cl = design.closed_loop()
+    return preview.chain_weights(a_cl, p.b, p.e, design.riccati, design.r_total, dt, n)
+
+
+def h2_indices(qc: QuarterCar, design: H2Design, preview_s: float = 0.0) -> dict[str, float]:
     """The design's comfort and road-holding powers relative to passive's and its RMS force
-    relative to UNS's (gain ``qc.c_a``), all under the same white road velocity."""
+    relative to UNS's (gain ``qc.c_a``), all under the same white road velocity; with
+    ``preview_s`` > 0, of the design with its optimal feedforward on that much road preview
+    (the references have none)."""
     passive, uns = _references(qc, design.plant.weighting)
-    own = _output_powers(design.plant, design.k)
+    if preview_s > 0:
+        own = preview_powers(design, preview_s)
+    else:
+        own = _output_powers(design.plant, design.k)
     return {
         "comfort": own["comfort"] / passive["comfort"],
         "holding": own["holding"] / passive["holding"],
@@ -240,16 +277,22 @@ def h2_indices(qc: QuarterCar, design: H2Design) -> dict[str, float]:
 
 
 def design_for_holding(
-    qc: QuarterCar, weighting: str, q_c: float, r_f: float, holding_ratio: float
+    qc: QuarterCar,
+    weighting: str,
+    q_c: float,
+    r_f: float,
+    holding_ratio: float,
+    preview_s: float = 0.0,
 ) -> H2Design:
     """The design whose road-holding power is ``holding_ratio`` × the passive car's on ``qc``
-    (the road-holding constraint), found by Brent's method on log₁₀ q_rh in [−2, 9]."""
+    (the road-holding constraint), found by Brent's method on log₁₀ q_rh in [−2, 9]; with
+    ``preview_s`` > 0, the power of the design with its feedforward on that much preview."""
     if not np.isfinite(holding_ratio) or holding_ratio <= 0:
         raise ValueError(f"h2: holding_ratio must be positive, got {holding_ratio!r}")
 
     def excess(log_q_rh: float) -> float:
         design = design_h2(qc, weighting, q_c, 10.0**log_q_rh, r_f)
-        return h2_indices(qc, design)["holding"] - holding_ratio
+        return h2_indices(qc, design, preview_s)["holding"] - holding_ratio
 
     lo, hi = -2.0, 9.0
     if excess(lo) <= 0:  # met without weighting road holding at all
@@ -272,23 +315,26 @@ def design_for_constraints(
     holding_ratio: float,
     force_ratio: float | None,
     r_f: float,
+    preview_s: float = 0.0,
 ) -> H2Design:
     """The design that meets both constraints on ``qc``: road-holding power ``holding_ratio``
     × passive's (by q_rh) and RMS force ``force_ratio`` × UNS's (by r_F; with None, ``r_f``
     is kept). Alternates the two one-dimensional solves (q_rh for r_F, then r_F for q_rh)
     until r_F moves by less than 0.01 % (a few rounds: the two barely interact). Cached: a
-    study builds the same corner's law once per batch."""
+    study builds the same corner's law once per batch. With ``preview_s`` > 0 both
+    constraints hold for the design with its optimal feedforward on that much road preview
+    (:mod:`unsprung.control.preview`)."""
     if force_ratio is None:
-        return design_for_holding(qc, weighting, q_c, r_f, holding_ratio)
+        return design_for_holding(qc, weighting, q_c, r_f, holding_ratio, preview_s)
     if not np.isfinite(force_ratio) or force_ratio <= 0:
         raise ValueError(f"h2: force_ratio must be positive, got {force_ratio!r}")
     log_r_f = math.log10(r_f)
     for _ in range(20):
-        q_rh = design_for_holding(qc, weighting, q_c, 10.0**log_r_f, holding_ratio).q_rh
+        q_rh = design_for_holding(qc, weighting, q_c, 10.0**log_r_f, holding_ratio, preview_s).q_rh
 
         def excess(log_r: float, q_rh=q_rh) -> float:
             design = design_h2(qc, weighting, q_c, q_rh, 10.0**log_r)
-            return h2_indices(qc, design)["force_rms"] - force_ratio
+            return h2_indices(qc, design, preview_s)["force_rms"] - force_ratio
 
         # r_F from 1e-12 (the Riccati solution is still well conditioned) to 10 (no force)
         import scipy.optimize  # here: the law registry imports without scipy
@@ -302,7 +348,7 @@ def design_for_constraints(
         if abs(new - log_r_f) < math.log10(1.0001):
             break
         log_r_f = new
-    return design_for_holding(qc, weighting, q_c, 10.0**new, holding_ratio)
+    return design_for_holding(qc, weighting, q_c, 10.0**new, holding_ratio, preview_s)
 
 
 def _hold(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:

@@ -84,7 +84,9 @@ def run_closed_loop(
     """Run ``n_control`` control steps of ``plant`` under ``groups``.
 
     Each controller is reset for its block size and its period first: the plant's control
-    period times ``plant.control_hold``, the control steps a law's force is held for; the
+    period times ``plant.control_hold``, the control steps a law's force is held for; a law
+    that reads the road ahead (``needs_road``) is then given the plant's
+    ``road_view(rows)`` (:class:`unsprung.control.road_ahead.RoadView`); the
     plant is sensed, actuated and advanced every control step. A controller that raises is
     reported to ``plant.controller_failed`` and replaced by no force if the plant goes on.
     ``progress`` is called with the fraction done about ``n_reports`` times.
@@ -95,6 +97,13 @@ def run_closed_loop(
         covered[g.rows] += 1
         n = len(range(*g.rows.indices(plant.n_sim)))
         g.controller.reset(n, plant.dt_control * hold, plant.mode[g.rows], plant.f_est[g.rows])
+        if getattr(g.controller, "needs_road", False):  # a law with road preview
+            if not hasattr(plant, "road_view"):
+                raise ValueError(
+                    f"{g.controller.name}: the law reads the road ahead, which this plant"
+                    f" ({type(plant).__name__}) does not give"
+                )
+            g.controller.attach_road(plant.road_view(g.rows))
         g.state = plant.state.rows(g.rows)
     if np.any(covered != 1):
         raise ValueError("every simulation must be driven by exactly one controller")

@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from unsprung.control import controllers as c
+from unsprung.control import preview_laws as pl
 from unsprung.errors import InputError
 from unsprung.linear.quarter_car import IWM, QuarterCar, crossovers_hz
 
@@ -71,6 +72,50 @@ _STFT = {
     "interpolate": Param(False, "-", "parabolic peak interpolation"),
 }
 
+#: The H2 law's parameters (h2 and h2-preview).
+_H2_PARAMS = {
+    "weighting": Param(
+        "wv",
+        "-",
+        "comfort weighting: wv (Zuo-Nayfeh Wk, as VDV_v), wk (ISO 2631-1 Wk),"
+        " j-bands (the thesis's J_c / J_rh bands)",
+    ),
+    "q_c": Param(1.0, "s^4/m^2", "weight on the weighted sprung acceleration squared"),
+    "q_rh": Param(None, "1/m^2", "weight on tyre deflection squared; default: from holding_ratio"),
+    "holding_ratio": Param(
+        1.0,
+        "-",
+        "road-holding constraint: tyre-deflection power over the corner's passive"
+        " one under a white road velocity (sets q_rh per corner)",
+    ),
+    "force_ratio": Param(
+        1.0,
+        "-",
+        "effort constraint: RMS force over UNS's at the corner's c_a under the"
+        " same road (sets r_F per corner); None: r_F as given",
+    ),
+    "r_F": Param(
+        1.0e-7,
+        "1/N^2",
+        "weight on control force squared, when force_ratio is None (and the start of its search)",
+    ),
+}
+
+#: Where a preview law's road comes from (unsprung.control.road_ahead).
+_PREVIEW = {
+    "source": Param(
+        "wheelbase",
+        "-",
+        "preview source: wheelbase (each rear corner reads the road its front corner met),"
+        " sensor (a look-ahead sensor with noise, resolution and latency), ideal (the true road)",
+    ),
+    "sensor_noise_m": Param(0.003, "m", "look-ahead sensor: height error per cell, 1 sigma"),
+    "sensor_resolution_m": Param(0.05, "m", "look-ahead sensor: cell length along the track"),
+    "sensor_latency_s": Param(0.05, "s", "look-ahead sensor: from exposure to the law"),
+    "sensor_range_m": Param(15.0, "m", "look-ahead sensor: farthest point it reads"),
+    "sensor_seed": Param(0, "-", "look-ahead sensor: seed of its cells' errors"),
+}
+
 LAWS: dict[str, LawSpec] = {
     s.name: s
     for s in (
@@ -111,35 +156,35 @@ LAWS: dict[str, LawSpec] = {
             "H2-optimal full-state law on ISO-weighted comfort with a road-holding constraint"
             " (beyond the thesis)",
             ("stroke", "zs_dot", "zs_ddot", "tyre_defl", "zu_dot"),
+            _H2_PARAMS,
+        ),
+        LawSpec(
+            "h2-preview",
+            pl.H2Preview,
+            "active",
+            "h2 with optimal road preview: feedforward on the road preview_m ahead, from the"
+            " front wheels (wheelbase), a look-ahead sensor or the true road (beyond the thesis)",
+            ("stroke", "zs_dot", "zs_ddot", "tyre_defl", "zu_dot", "road ahead"),
             {
-                "weighting": Param(
-                    "wv",
-                    "-",
-                    "comfort weighting: wv (Zuo-Nayfeh Wk, as VDV_v), wk (ISO 2631-1 Wk),"
-                    " j-bands (the thesis's J_c / J_rh bands)",
+                **_H2_PARAMS,
+                "preview_m": Param(1.0, "m", "preview length ahead of each wheel that has one"),
+                **_PREVIEW,
+            },
+        ),
+        LawSpec(
+            "sh-preview",
+            pl.SkyhookPreview,
+            "active",
+            "active Skyhook plus a feedforward cancelling what the passive suspension passes"
+            " from the road lead_s ahead (a simple preview law; beyond the thesis)",
+            ("zs_dot", "road ahead"),
+            {
+                "gain": Param(1.0, "-", "gain g of the feedforward −g (c_s żr + k_s zr,hp)"),
+                "lead_s": Param(0.05, "s", "how far ahead the feedforward reads the road"),
+                "cutoff_hz": Param(
+                    3.0, "Hz", "first-order low-pass of the feedforward (its lag ≈ 1/(2π f_c))"
                 ),
-                "q_c": Param(1.0, "s^4/m^2", "weight on the weighted sprung acceleration squared"),
-                "q_rh": Param(
-                    None, "1/m^2", "weight on tyre deflection squared; default: from holding_ratio"
-                ),
-                "holding_ratio": Param(
-                    1.0,
-                    "-",
-                    "road-holding constraint: tyre-deflection power over the corner's passive"
-                    " one under a white road velocity (sets q_rh per corner)",
-                ),
-                "force_ratio": Param(
-                    1.0,
-                    "-",
-                    "effort constraint: RMS force over UNS's at the corner's c_a under the"
-                    " same road (sets r_F per corner); None: r_F as given",
-                ),
-                "r_F": Param(
-                    1.0e-7,
-                    "1/N^2",
-                    "weight on control force squared, when force_ratio is None (and the"
-                    " start of its search)",
-                ),
+                **_PREVIEW,
             },
         ),
         LawSpec(

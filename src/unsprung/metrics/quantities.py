@@ -76,6 +76,12 @@ RUN_CHECKS = (
     Quantity(
         "slip_share_max", "–", "largest share over the wheels of the scored time with |slip| > 5 %"
     ),
+    Quantity(
+        "f_c_rms",
+        "N",
+        "RMS of the control force F_c per wheel over the scored section, averaged",
+        per_wheel=True,
+    ),
     Quantity("saturation", "–", "share of corner-time with an actuator at its force limit"),
     Quantity("stop_hits", "", "bump- and rebound-stop engagements, four corners, scored section"),
     Quantity("overtravel_max_m", "m", "deepest travel past a stop"),
