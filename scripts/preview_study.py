@@ -1,0 +1,300 @@
+"""Road preview past the H2 bound: what the sweep of studies/preview.toml measured.
+
+    unsprung sweep studies/preview.toml --out results/sweep_preview
+    python scripts/preview_study.py results/sweep_preview [--write docs/study-preview.md]
+
+Reads the sweep's table and pairs every run with the runs of its road, speed and seed (and
+sensing): VDV_v over ``h2``'s, σ_Fz over passive's, the RMS force ``f_c_rms`` over UNS's
+(the effort constraint's reference), the peak force ``e_c``; per scenario the mean over the
+seeds with its 95 % interval. Writes, between the page's ``preview-study`` markers, the
+goals (met on how many scenarios, and by how much where missed), VDV_v over h2 against the
+preview length per source, the rival, and realistic sensing with a 10 ms actuator; and the
+figure docs/figures/preview_length.png.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import numpy as np
+
+from unsprung.fileio import write_marked_block
+from unsprung.study.ensemble import Interval, interval
+
+FIGURE = Path("docs/figures/preview_length.png")
+ROADS = ("gerotek_parallel_corrugations", "gerotek_angled_corrugations", "gerotek_potholes",
+         "gerotek_fatigue")  # fmt: skip
+SPEEDS = (10.0, 60.0)
+SOURCES = ("wheelbase", "sensor", "ideal")
+LENGTHS = (1.0, 2.0)
+#: The sources run with realistic sensing and a 10 ms actuator (at 1 m).
+REALISTIC_SOURCES = ("wheelbase", "sensor")
+#: The goals: (label, source, length m, sensing, VDV_v over h2 at most, target scenarios).
+GOALS = (
+    ("wheelbase preview, ideal sensing: VDV_v ≤ 0.90 × h2, σ_Fz ≤ passive, RMS force ≤ UNS's",
+     "wheelbase", 2.0, "ideal", 0.90, 7),
+    ("sensor preview of 1 m, ideal sensing: VDV_v ≤ 0.75 × h2", "sensor", 1.0, "ideal", 0.75, 8),
+)  # fmt: skip
+
+
+def _scenario(row: dict) -> tuple[str, float]:
+    return Path(str(row["road"])).stem, float(row["speed_kmh"])
+
+
+def _label(row: dict) -> tuple:
+    """(controller, source, preview_m, sensing) of a row; None where the law has none."""
+    source = row.get("param.source")
+    length = row.get("param.preview_m")
+    if isinstance(length, float) and math.isnan(length):
+        length = None
+    return (row["controller"], source or None, length, row.get("sensing", "ideal"))
+
+
+def paired(rows: list[dict]) -> dict[tuple, dict[tuple, dict[str, Interval]]]:
+    """label → scenario → {"vdv_h2", "sigma_passive", "force_uns", "e_c", "doubt"}."""
+    ok = [r for r in rows if r["status"] == "ok"]
+    ref = {}
+    for r in ok:
+        if r["controller"] in ("passive", "uns", "h2"):
+            ref[(r["controller"], r.get("sensing", "ideal"), *_scenario(r), r["seed"])] = r
+    out: dict = {}
+    for r in ok:
+        sensing = r.get("sensing", "ideal")
+        key = (*_scenario(r), r["seed"])
+        h2, uns = ref.get(("h2", sensing, *key)), ref.get(("uns", sensing, *key))
+        passive = ref.get(("passive", "ideal", *key))  # passive reads no sensor
+        if h2 is None or uns is None or passive is None:
+            continue
+        cell = out.setdefault(_label(r), {}).setdefault(_scenario(r), {})
+        cell.setdefault("vdv_h2", []).append(r["vdv_v"] / h2["vdv_v"])
+        cell.setdefault("sigma_passive", []).append(r["sigma_fz"] / passive["sigma_fz"])
+        cell.setdefault("force_uns", []).append(r["f_c_rms"] / uns["f_c_rms"])
+        cell.setdefault("e_c", []).append(r["e_c"])
+        cell.setdefault("major", []).append(float(r.get("doubt") == "major"))
+    return {
+        label: {case: {k: interval(v) for k, v in cell.items()} for case, cell in cases.items()}
+        for label, cases in out.items()
+    }
+
+
+def _cases() -> list[tuple[str, float]]:
+    return [(road, speed) for speed in SPEEDS for road in ROADS]
+
+
+def _short(case: tuple[str, float]) -> str:
+    road, speed = case
+    return f"{road.removeprefix('gerotek_').replace('_', ' ')} {speed:g}"
+
+
+def goals_table(data: dict) -> list[str]:
+    lines = ["| goal | met on | target | where missed (VDV_v / h2; σ_Fz / passive; RMS force /"
+             " UNS's) |", "| --- | --- | --- | --- |"]  # fmt: skip
+    for text, source, length, sensing, bound, target in GOALS:
+        cases = data.get(("h2-preview", source, length, sensing), {})
+        met, missed = 0, []
+        for case in _cases():
+            c = cases.get(case)
+            if c is None:
+                missed.append(f"{_short(case)}: not run")
+                continue
+            constraints = "σ_Fz" in text
+            ok = c["vdv_h2"].mean <= bound
+            if constraints:
+                ok = ok and c["sigma_passive"].mean <= 1.0 and c["force_uns"].mean <= 1.0
+            met += ok
+            if not ok:
+                missed.append(
+                    f"{_short(case)}: {c['vdv_h2'].mean:.2f}"
+                    + (
+                        f"; {c['sigma_passive'].mean:.2f}; {c['force_uns'].mean:.2f}"
+                        if constraints
+                        else ""
+                    )  # fmt: skip
+                )
+        verdict = "met" if met >= target else "missed"
+        lines.append(
+            f"| {text} | {met} of 8 | ≥ {target} ({verdict}) | {', '.join(missed) or '—'} |"
+        )
+    # with realistic sensing and a 10 ms actuator: ahead of h2 (VDV_v below h2's)
+    for source in REALISTIC_SOURCES:
+        cases = data.get(("h2-preview", source, 1.0, "realistic"), {})
+        ahead = [case for case in _cases() if case in cases and cases[case]["vdv_h2"].mean < 1.0]
+        behind = [f"{_short(c)}: {cases[c]['vdv_h2'].mean:.2f}" for c in _cases()
+                  if c in cases and c not in ahead]  # fmt: skip
+        verdict = "met" if len(ahead) >= 6 else "missed"
+        lines.append(
+            f"| realistic sensing, 10 ms actuator, {source} preview of 1 m: VDV_v below h2's"
+            f" (with the same sensing) | {len(ahead)} of 8 | ≥ 6 ({verdict}) |"
+            f" {', '.join(behind) or '—'} |"
+        )
+    return lines
+
+
+def length_table(data: dict, sensing: str = "ideal") -> list[str]:
+    """VDV_v over h2 per source and length, per scenario, with σ_Fz and force overall."""
+    cases = _cases()
+    head = "| source | preview | " + " | ".join(_short(c) for c in cases)
+    lines = [head + " | σ_Fz / passive | RMS force / UNS's | seeds |",
+             "|" + " --- |" * (len(cases) + 5)]  # fmt: skip
+    for source in SOURCES:
+        for length in LENGTHS:
+            by_case = data.get(("h2-preview", source, length, sensing), {})
+            cells = [f"{by_case[c]['vdv_h2'].mean:.2f}" if c in by_case else "—" for c in cases]
+            sig = [by_case[c]["sigma_passive"].mean for c in cases if c in by_case]
+            force = [by_case[c]["force_uns"].mean for c in cases if c in by_case]
+            span = lambda v: f"{min(v):.2f}–{max(v):.2f}" if v else "—"  # noqa: E731
+            seeds = max((by_case[c]["vdv_h2"].n for c in cases if c in by_case), default=0)
+            lines.append(f"| {source} | {length:g} m | " + " | ".join(cells)
+                         + f" | {span(sig)} | {span(force)} | {seeds} |")  # fmt: skip
+    return lines
+
+
+def rival_table(data: dict) -> list[str]:
+    lines = ["| law | source | VDV_v / h2 (range over scenarios) | lower than h2 on | σ_Fz /"
+             " passive | RMS force / UNS's |", "| --- | --- | --- | --- | --- | --- |"]  # fmt: skip
+    rows = [("h2-preview", s, 1.0) for s in SOURCES] + [("sh-preview", s, None) for s in SOURCES]
+    for law, source, length in rows:
+        by_case = data.get((law, source, length, "ideal"), {})
+        if not by_case:
+            continue
+        vdv = [by_case[c]["vdv_h2"].mean for c in _cases() if c in by_case]
+        sig = [by_case[c]["sigma_passive"].mean for c in _cases() if c in by_case]
+        force = [by_case[c]["force_uns"].mean for c in _cases() if c in by_case]
+        name = law + (f" {length:g} m" if length else "")
+        lower = sum(v < 1.0 for v in vdv)
+        lines.append(f"| {name} | {source or '—'} | {min(vdv):.2f}–{max(vdv):.2f} |"
+                     f" {lower} of {len(vdv)} | {min(sig):.2f}–{max(sig):.2f} |"
+                     f" {min(force):.2f}–{max(force):.2f} |")  # fmt: skip
+    return lines
+
+
+def realistic_table(data: dict) -> list[str]:
+    cases = _cases()
+    lines = ["| law (realistic sensing, 10 ms actuator) | " + " | ".join(_short(c) for c in cases)
+             + " |", "|" + " --- |" * (len(cases) + 1)]  # fmt: skip
+    rows = [("h2-preview", s, 1.0) for s in REALISTIC_SOURCES]
+    for law, source, length in rows:
+        by_case = data.get((law, source, length, "realistic"), {})
+        cells = [f"{by_case[c]['vdv_h2'].mean:.2f}" if c in by_case else "—" for c in cases]
+        name = f"{law} {source}" + (f" {length:g} m" if length else "")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def doubt_note(data: dict) -> list[str]:
+    """The scenarios where some run of a reported law carries a major doubt."""
+    flagged = {}
+    for label, cases in data.items():
+        for case, cell in cases.items():
+            if cell["major"].mean > 0:
+                flagged.setdefault(case, set()).add(label[0])
+    if not flagged:
+        return ["No run of the study carries a major doubt."]
+    where = "; ".join(
+        f"{_short(c)} ({', '.join(sorted(laws))})" for c, laws in sorted(flagged.items())
+    )
+    return [f"Scenarios with a run of a major doubt (README, Metrics, Doubt; share of seeds"
+            f" not counted out): {where}."]  # fmt: skip
+
+
+def figure(data: dict, path: Path) -> None:
+    from unsprung.study.report.style import png_bytes, pyplot, text_pt
+
+    plt = pyplot()
+    width = 9.0
+    fig, axes = plt.subplots(1, 2, figsize=(width, 3.6), sharey=True)
+    size = text_pt(width)
+    for ax, speed in zip(axes, SPEEDS, strict=True):
+        for k, source in enumerate(SOURCES):
+            means, lows, highs = [1.0], [1.0], [1.0]
+            for length in LENGTHS:
+                by_case = data.get(("h2-preview", source, length, "ideal"), {})
+                v = [by_case[(r, speed)]["vdv_h2"].mean for r in ROADS if (r, speed) in by_case]
+                means.append(float(np.exp(np.mean(np.log(v)))) if v else math.nan)
+                lows.append(min(v) if v else math.nan)
+                highs.append(max(v) if v else math.nan)
+            x = [0.0, *LENGTHS]
+            colour = f"C{k}"
+            ax.plot(x, means, "o-", color=colour, label=source)
+            ax.fill_between(x, lows, highs, color=colour, alpha=0.15, linewidth=0)
+        ax.axhline(1.0, color="0.4", linewidth=0.8)
+        ax.set_title(f"{speed:g} km/h", fontsize=size)
+        ax.set_xlabel("preview length (m)", fontsize=size)
+        ax.tick_params(labelsize=size)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("VDV_v / h2's", fontsize=size)
+    axes[0].legend(fontsize=size, title="source", title_fontsize=size)
+    fig.suptitle("h2-preview: VDV_v over h2 against preview length (geometric mean over the"
+                 " roads, band: range)", fontsize=size)  # fmt: skip
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp.png")
+    tmp.write_bytes(png_bytes(fig, 110, tight_layout=True))
+    tmp.replace(path)
+    plt.close(fig)
+
+
+def provenance(sweep: Path) -> str:
+    """Where and when the sweep ran: the machine's CPUs, MuJoCo's version, the table's date."""
+    import datetime
+    import os
+
+    from unsprung.study.provenance import versions
+
+    made = datetime.date.fromtimestamp((sweep / "runs.parquet").stat().st_mtime).isoformat()
+    return (f"Measured on {os.cpu_count()} cores, MuJoCo {versions()['mujoco']}, {made}:"
+            f" `unsprung sweep studies/preview.toml --out {sweep}`.")  # fmt: skip
+
+
+def page_text(rows: list[dict], made: str = "") -> str:
+    data = paired(rows)
+    seeds = sorted({r["seed"] for r in rows})
+    lines = [
+        f"{made} {len(rows)} runs, {len(seeds)} road seeds; ratios are means over the seeds"
+        " of the paired per-seed ratios.",
+        "",
+        "### Goals",
+        "",
+        *goals_table(data),
+        "",
+        "### VDV_v over h2 against preview length (ideal sensing)",
+        "",
+        f"![VDV_v over h2 against preview length](figures/{FIGURE.name})",
+        "",
+        *length_table(data),
+        "",
+        "### The rival (ideal sensing)",
+        "",
+        *rival_table(data),
+        "",
+        "### Realistic sensing and a 10 ms actuator (VDV_v over h2 with the same sensing)",
+        "",
+        *realistic_table(data),
+        "",
+        *doubt_note(data),
+    ]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    import pyarrow.parquet as pq
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("sweep", type=Path, help="the sweep's output directory (runs.parquet)")
+    ap.add_argument("--write", type=Path, metavar="PAGE", help="put the tables into PAGE")
+    args = ap.parse_args(argv)
+    table = args.sweep / "runs.parquet"
+    if not table.is_file():
+        raise SystemExit(f"preview_study: error: {table}: no such file (run the sweep first)")
+    rows = pq.read_table(table).to_pylist()
+    text = page_text(rows, provenance(args.sweep))
+    print(text)
+    if args.write:
+        figure(paired(rows), FIGURE)
+        write_marked_block(args.write, "preview-study", text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
