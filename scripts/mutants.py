@@ -1165,6 +1165,42 @@ MUTANTS: list[Mutant] = [
         ("tests/test_preview.py::test_the_constrained_preview_design_holds_its_constraints",),
     ),
     Mutant(
+        "preview-sensor-no-latency",
+        "the look-ahead sensor has no latency (reads L ahead, used at once)",
+        "src/unsprung/control/road_ahead.py",
+        "self._lag = int(round(self.sensor.latency_s / dt))",
+        "self._lag = 0",
+        ("tests/test_preview.py::test_ideal_and_sensor_chains_are_the_road_ahead",),
+    ),
+    Mutant(
+        "preview-wheelbase-target-speed",
+        "the wheelbase delay is taken at the target speed, not the speed driven",
+        "src/unsprung/control/road_ahead.py",
+        "per_period = (xf[..., -1] - xf[..., 0]) / (w - 1)",
+        "per_period = self.speed[:, None] * self.dt",
+        (
+            "tests/test_preview.py::test_wheelbase_chain_is_the_front_corners_road_a_wheelbase_later",
+        ),
+    ),
+    Mutant(
+        "preview-wheelbase-deflection-sign",
+        "the fronts' road is hub height plus tyre deflection",
+        "src/unsprung/control/road_ahead.py",
+        "self._hub - state.tyre_defl[:, :2]",
+        "self._hub + state.tyre_defl[:, :2]",
+        (
+            "tests/test_preview.py::test_wheelbase_chain_is_the_front_corners_road_a_wheelbase_later",
+        ),
+    ),
+    Mutant(
+        "preview-every-car-at-the-first-speed",
+        "h2-preview designs every car of a block for the first car's preview time",
+        "src/unsprung/control/preview_laws.py",
+        "n = int(road.lengths[i, c])",
+        "n = int(road.lengths[0, c])",
+        ("tests/test_preview.py::test_a_block_of_cars_at_two_speeds_is_each_car_alone",),
+    ),
+    Mutant(
         "sh-preview-feedforward-sign",
         "sh-preview adds the road the suspension passes instead of cancelling it",
         "src/unsprung/control/preview_laws.py",

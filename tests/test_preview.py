@@ -315,10 +315,12 @@ def test_zero_preview_law_is_h2_force_for_force():
 
 
 class _View:
-    """Cars driving at their target speed along x over a known road (one per side)."""
+    """Cars driving along x over a known road (one per side), at ``drift`` × their target
+    speed."""
 
-    def __init__(self, speed, dt, wheelbase=2.6):
+    def __init__(self, speed, dt, wheelbase=2.6, drift=1.0):
         self.target_speed = np.asarray(speed, float)
+        self.actual = drift * self.target_speed
         self.wheelbase_m, self.dt, self.k = wheelbase, dt, 0
         self.offset = np.array([wheelbase, wheelbase, 0.0, 0.0])  # fronts ahead of rears
 
@@ -326,32 +328,43 @@ class _View:
         return 0.02 * np.sin(2 * np.pi * x / 1.5 + side) + 0.004 * np.sin(2 * np.pi * x / 0.5)
 
     def wheel_x(self):
-        return self.k * self.dt * self.target_speed[:, None] + self.offset
+        return self.k * self.dt * self.actual[:, None] + self.offset
 
     def heights(self, x):
         side = np.array([0.0, 1.0, 0.0, 1.0])
         return self.road(x, side)
 
 
-def test_ideal_and_sensor_chains_are_the_road_ahead():
+@pytest.mark.parametrize("drift", [1.0, 1.02])
+def test_ideal_and_sensor_chains_are_the_road_ahead(drift):
+    # The chain assumes the target speed over its span. At that speed it is the road ahead;
+    # 2 % faster, an entry of age a (pushed a periods ago, at the wheel then plus the span
+    # and the latency at the target speed) lies a·Δ·(v − v_target) short of where the chain
+    # puts it — which is where the latency costs: ignored, the sensor's entries would be
+    # 50 periods younger (1e-3 m off on this road).
     dt, speed = 1e-3, np.array([10.0, 16.0])
-    view = _View(speed, dt)
     lengths = chain_lengths("ideal", 1.0, speed, dt)
+    side = np.array([0.0, 1.0, 0.0, 1.0])[:, None]
     for source, sensor, tol in (
         ("ideal", None, 1e-12),  # the true road, exactly
-        # no noise, a 1 mm cell: interpolation only (error ≤ h'' dx² / 8 ≈ 1.2e-7 m); and the
-        # latency must not matter: the sensor looks that much farther ahead
+        # no noise, a 1 mm cell: interpolation only (error ≤ h'' dx² / 8 ≈ 1.2e-7 m)
         ("sensor", PreviewSensor(noise_m=0.0, resolution_m=0.001, latency_s=0.05), 1e-6),
     ):
+        view = _View(speed, dt, drift=drift)
         road = RoadAhead(source, view, lengths, dt, sensor)
-        for k in range(30):
+        lag = 50 if source == "sensor" else 0
+        j = np.arange(road.n_max + 1)
+        for k in range(300):
             view.k = k
             chain = road(None)
-            j = np.arange(road.n_max + 1)
-            x = view.wheel_x()[..., None] + j * (speed[:, None, None] * dt)
-            truth = view.road(x, np.array([0.0, 1.0, 0.0, 1.0])[:, None])
+            if k < 200:  # the ring's start assumed the target speed
+                continue
+            span = (lengths[..., None] + lag) * (speed[:, None, None] * dt)
+            age = lengths[..., None] + lag - j
+            x = view.wheel_x()[..., None] + span - age * (view.actual[:, None, None] * dt)
             used = j <= lengths[..., None]
-            assert np.abs(np.where(used, chain - truth, 0.0)).max() < tol, (source, k)
+            error = np.where(used, chain - view.road(x, side), 0.0)
+            assert np.abs(error).max() < tol, (source, k)
 
 
 def test_sensor_errors_are_per_cell_and_shared_by_a_side():
@@ -383,8 +396,12 @@ def test_wheelbase_chain_is_the_front_corners_road_a_wheelbase_later():
     # 0.015 rad phase lead, an error of 3e-4 m, so ≤ 6e-4 m between two points of the chain;
     # the 0.5 m wave's is 10 × smaller. A chain one period out would be off by the road's
     # slope × 1 cm, 1.3e-3 m. The front corners have no preview.
+    # The car drives 2 % faster than its target: the delay comes from the wheels' positions
+    # (a delay from the target speed would read the fronts' road 5 cm off, 5e-3 m here).
+    # The hub moves on its tyre besides (a 12 Hz, 3 mm deflection the sensed tyre deflection
+    # gives back): the road is hub height less deflection (plus would be 6 mm off).
     dt, speed = 1e-3, np.array([10.0])
-    view = _View(speed, dt)
+    view = _View(speed, dt, drift=1.02)
     lengths = chain_lengths("wheelbase", 1.0, speed, dt)
     assert lengths[0].tolist() == [0, 0, 100, 100]
     road = RoadAhead("wheelbase", view, lengths, dt)
@@ -394,8 +411,14 @@ def test_wheelbase_chain_is_the_front_corners_road_a_wheelbase_later():
     for k in range(6000):
         view.k = k
         x = view.wheel_x()
-        # ż_u = ż_r at each wheel (central difference of the road along x)
-        state.zu_dot[...] = (view.road(x + 1e-6, side) - view.road(x - 1e-6, side)) / 2e-6 * 10.0
+        t = k * dt
+        # ż_u = ż_r + ḋ at each wheel (central difference of the road along x), d the
+        # tyre's deflection (z_u − z_r)
+        slope = (view.road(x + 1e-6, side) - view.road(x - 1e-6, side)) / 2e-6
+        deflection = 0.003 * np.sin(2 * np.pi * 12.0 * t)
+        rate = 0.003 * 2 * np.pi * 12.0 * np.cos(2 * np.pi * 12.0 * t)
+        state.zu_dot[...] = slope * view.actual[0] + rate
+        state.tyre_defl[...] = deflection
         chain = road(state)
         if k > 5000:  # the estimate's start (it knows no height) decayed: e^(−2π·0.1·5)
             truth = view.road(x[:, 2:, None] + np.arange(101) * 10.0 * dt, side[2:, None])
@@ -406,6 +429,34 @@ def test_wheelbase_chain_is_the_front_corners_road_a_wheelbase_later():
     assert worst < 8e-4
     with pytest.raises(ValueError, match="at most the wheelbase"):
         RoadAhead("wheelbase", view, chain_lengths("wheelbase", 3.0, speed, dt), dt)
+
+
+def test_a_block_of_cars_at_two_speeds_is_each_car_alone():
+    # h2-preview designs each car's corners for its own preview time and reads its own
+    # chain: two cars at 10 and 16 m/s in one block get, car by car, the forces each gets
+    # alone; with wheelbase preview their front corners are h2's (no preview there).
+    dt = 1e-3
+    rng = np.random.default_rng(5)
+    states = [CornerState(*(rng.normal(0, 0.05, (2, 4)) for _ in range(7))) for _ in range(40)]
+
+    def forces(name, speeds, rows, **params):
+        law = build_controller(name, [IWM, IWM, IWM.with_(m_u=80.0), IWM.with_(m_u=80.0)], **params)
+        law.reset(len(rows), dt)
+        if name == "h2-preview":
+            law.attach_road(_View(np.array(speeds), dt))
+        return np.array([law(CornerState(*(getattr(s, f)[rows] for f in SIGNALS))).copy()
+                         for s in states])  # fmt: skip
+
+    from unsprung.control.state import SIGNALS
+
+    params = {"source": "wheelbase", "preview_m": 1.0}
+    both = forces("h2-preview", [10.0, 16.0], [0, 1], **params)
+    for i, v in enumerate((10.0, 16.0)):
+        np.testing.assert_allclose(both[:, i], forces("h2-preview", [v], [i], **params)[:, 0],
+                                   rtol=1e-12, atol=1e-9)  # fmt: skip
+    h2 = forces("h2", [10.0, 16.0], [0, 1])
+    np.testing.assert_allclose(both[..., :2], h2[..., :2], rtol=1e-12, atol=1e-9)
+    assert np.abs(both[..., 2:] - h2[..., 2:]).max() > 1.0  # the rears are not h2's
 
 
 def test_a_sensor_cannot_read_past_its_range():

@@ -166,8 +166,12 @@ class H2(Controller):
         self._phi, self._gamma = discrete_filters(self.designs[0], dt_control)
         self._x_w = np.zeros((n_sim, self.n_corner, self._phi.shape[0]))
 
+    def _sampled_designs(self):
+        """The designs whose gains the law applies (checked at the first step)."""
+        return self.designs
+
     def _check_sampling(self):
-        radius = max(sampled_radius(d, self.dt_control) for d in self.designs)
+        radius = max(sampled_radius(d, self.dt_control) for d in self._sampled_designs())
         if radius >= 1.0:
             # a continuous design held over too long a period is unstable (the J-band
             # weights at 1 ms: radius 2.0)

@@ -150,6 +150,8 @@ def output_powers(
     """
     # a balanced state first (the weighting filters' canonical forms hold entries of 1e9)
     a_cl, b, e, p, rows = _balanced(a_cl, b, e, p, rows)
+    if not tau_s >= 0:
+        raise ValueError(f"preview: the preview time must be ≥ 0 s, got {tau_s!r}")
     n = a_cl.shape[0]
     x0 = e.copy()
     seg = {name: 0.0 for name in rows}

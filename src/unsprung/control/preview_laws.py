@@ -94,14 +94,20 @@ class H2Preview(H2):
         self._k_sim = np.empty((n_car, self.n_corner, 4))
         self._k_w_sim = np.empty((n_car, self.n_corner, n_w))
         self._weights = np.zeros((n_car, self.n_corner, road.n_max + 1))
+        used = {}
         for i in range(n_car):
             for c in range(self.n_corner):
                 n = int(road.lengths[i, c])
                 design = self._design(c, n * dt) if n else self.designs[c]
+                used[id(design)] = design
                 self._k_sim[i, c], self._k_w_sim[i, c] = design.k[:4], design.k[4:]
                 if n:
                     self._weights[i, c, : n + 1] = preview_weights(design, dt, n)
+        self._used = list(used.values())  # what the sampled-loop check must see
         self._road = road if road.n_max else None  # no preview anywhere: h2 exactly
+
+    def _sampled_designs(self):
+        return getattr(self, "_used", self.designs)
 
     def force(self, s):
         if self._road is None:

@@ -18,15 +18,22 @@ taken to hold its speed over the preview (the driver holds the 1 s average withi
 - ``wheelbase``: no sensor at all — each rear corner uses the road its front corner met,
   estimated from the front corner's own signals as ``z_u − (z_u − z_r)``: the hub height
   a leaky integral of the sensed hub velocity (high-passed at :data:`HUB_HIGHPASS_HZ`, so
-  that it does not drift; the chain is blind to a height offset anyway), less the sensed
-  tyre deflection. The rear wheel meets that road when the car has travelled one wheelbase,
-  so the delay is the wheelbase over the speed actually driven over it (from the front
-  wheels' positions); the preview is at most the wheelbase, and the front corners have none.
+  that it does not drift; a constant offset the chain is blind to, but the high-pass also
+  leaves an error of about HUB_HIGHPASS_HZ / f of the road's change at f Hz: 10 % at 1 Hz,
+  1 % at 10 Hz), less the sensed tyre deflection. The rear wheel meets that road when the car
+  has travelled one wheelbase, so the delay is the gap between the front and rear wheels now
+  over the distance the fronts covered per period over the last 1.2 wheelbases (the speed
+  actually driven, from their positions); the preview is at most the wheelbase, and the
+  front corners have none.
 
 Figures of the sensor (assumed, not one product's data sheet): stereo cameras that preview
 the road for active suspensions resolve its height to millimetres over 5–15 m ahead, at a
 camera's frame rate; we take 3 mm 1σ per 5 cm cell, 50 ms from exposure to the law, 15 m
-range.
+range. On a car that holds its speed the latency costs next to nothing (the sensor looks
+that much farther ahead); it costs where the speed departs from the one the chain assumes,
+by that departure times the chain's age, latency included. The cells' errors come from a
+table of 65 536 deviates indexed by a hash of the cell and the side: they repeat after
+3.3 km, longer than any road here.
 """
 
 from __future__ import annotations
@@ -58,10 +65,11 @@ class PreviewSensor:
     def check(self) -> None:
         for name in ("noise_m", "resolution_m", "latency_s", "range_m"):
             value = getattr(self, name)
-            low_ok = value > 0 if name in ("resolution_m", "range_m") else value >= 0
-            if not (np.isfinite(value) and low_ok):
+            positive = name in ("resolution_m", "range_m")
+            if not (np.isfinite(value) and (value > 0 if positive else value >= 0)):
+                bound = "> 0" if positive else "≥ 0"
                 raise ValueError(
-                    f"preview sensor: {name} must be a finite number ≥ 0, got {value!r}"
+                    f"preview sensor: {name} must be a finite number {bound}, got {value!r}"
                 )
 
 
