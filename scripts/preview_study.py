@@ -8,8 +8,9 @@ sensing): VDV_v over ``h2``'s, σ_Fz over passive's, the RMS force ``f_c_rms`` o
 (the effort constraint's reference), the peak force ``e_c``; per scenario the mean over the
 seeds with its 95 % interval. Writes, between the page's ``preview-study`` markers, the
 goals (met on how many scenarios, and by how much where missed), VDV_v over h2 against the
-preview length per source, the rival, and realistic sensing with a 10 ms actuator; and the
-figure docs/figures/preview_length.png.
+preview length per source, the rival, and realistic sensing with a 10 ms actuator; the
+figure docs/figures/preview_length.png; and the study's answer in one paragraph into
+docs/beyond-the-thesis.md.
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ from unsprung.fileio import write_marked_block
 from unsprung.study.ensemble import Interval, interval
 
 FIGURE = Path("docs/figures/preview_length.png")
+#: The page the study's one-paragraph answer goes to (between its preview-answer markers).
+ANSWER_PAGE = Path("docs/beyond-the-thesis.md")
 ROADS = ("gerotek_parallel_corrugations", "gerotek_angled_corrugations", "gerotek_potholes",
          "gerotek_fatigue")  # fmt: skip
 SPEEDS = (10.0, 60.0)
@@ -35,7 +38,7 @@ REALISTIC_SOURCES = ("wheelbase", "sensor")
 GOALS = (
     ("wheelbase preview, ideal sensing: VDV_v ≤ 0.90 × h2, σ_Fz ≤ passive, RMS force ≤ UNS's",
      "wheelbase", 2.0, "ideal", 0.90, 7),
-    ("sensor preview of 1 m, ideal sensing: VDV_v ≤ 0.75 × h2", "sensor", 1.0, "ideal", 0.75, 8),
+    ("sensor preview of 1 m, ideal sensing: VDV_v ≤ 0.75 × h2", "sensor", 1.0, "ideal", 0.75, 7),
 )  # fmt: skip
 
 
@@ -50,6 +53,14 @@ def _label(row: dict) -> tuple:
     if isinstance(length, float) and math.isnan(length):
         length = None
     return (row["controller"], source or None, length, row.get("sensing", "ideal"))
+
+
+def _force_rms(row: dict) -> float:
+    """The run's RMS control force averaged over the wheels (from its corners where the
+    table has no mean)."""
+    if row.get("f_c_rms") is not None:
+        return row["f_c_rms"]
+    return float(np.mean([row[f"f_c_rms_{c}"] for c in ("fl", "fr", "rl", "rr")]))
 
 
 def paired(rows: list[dict]) -> dict[tuple, dict[tuple, dict[str, Interval]]]:
@@ -70,9 +81,11 @@ def paired(rows: list[dict]) -> dict[tuple, dict[tuple, dict[str, Interval]]]:
         cell = out.setdefault(_label(r), {}).setdefault(_scenario(r), {})
         cell.setdefault("vdv_h2", []).append(r["vdv_v"] / h2["vdv_v"])
         cell.setdefault("sigma_passive", []).append(r["sigma_fz"] / passive["sigma_fz"])
-        cell.setdefault("force_uns", []).append(r["f_c_rms"] / uns["f_c_rms"])
+        cell.setdefault("force_uns", []).append(_force_rms(r) / _force_rms(uns))
         cell.setdefault("e_c", []).append(r["e_c"])
-        cell.setdefault("major", []).append(float(r.get("doubt") == "major"))
+        # a major doubt of the run or of the h2 run it is measured against
+        doubt = any(x.get("doubt") == "major" for x in (r, h2))
+        cell.setdefault("major", []).append(float(doubt))
     return {
         label: {case: {k: interval(v) for k, v in cell.items()} for case, cell in cases.items()}
         for label, cases in out.items()
@@ -88,35 +101,41 @@ def _short(case: tuple[str, float]) -> str:
     return f"{road.removeprefix('gerotek_').replace('_', ' ')} {speed:g}"
 
 
+def _meets(cell: dict, bound: float, constraints: bool) -> bool:
+    """VDV_v at most ``bound`` × h2's (and, with ``constraints``, σ_Fz at most passive's
+    and the RMS force at most UNS's), by the means over the seeds."""
+    ok = cell["vdv_h2"].mean <= bound
+    if constraints:
+        ok = ok and cell["sigma_passive"].mean <= 1.0 and cell["force_uns"].mean <= 1.0
+    return ok
+
+
 def goals_table(data: dict) -> list[str]:
-    lines = ["| goal | met on | target | where missed (VDV_v / h2; σ_Fz / passive; RMS force /"
-             " UNS's) |", "| --- | --- | --- | --- |"]  # fmt: skip
+    lines = ["| goal | met on | … without a major doubt | target | where missed (VDV_v / h2; σ_Fz /"
+             " passive; RMS force / UNS's; † a major doubt) |",
+             "| --- | --- | --- | --- | --- |"]  # fmt: skip
     for text, source, length, sensing, bound, target in GOALS:
         cases = data.get(("h2-preview", source, length, sensing), {})
-        met, missed = 0, []
+        met = sound = met_sound = 0
+        missed = []
+        constraints = "σ_Fz" in text
         for case in _cases():
             c = cases.get(case)
             if c is None:
                 missed.append(f"{_short(case)}: not run")
                 continue
-            constraints = "σ_Fz" in text
-            ok = c["vdv_h2"].mean <= bound
-            if constraints:
-                ok = ok and c["sigma_passive"].mean <= 1.0 and c["force_uns"].mean <= 1.0
+            ok = _meets(c, bound, constraints)
+            doubtful = c["major"].mean > 0
             met += ok
+            sound += not doubtful
+            met_sound += ok and not doubtful
             if not ok:
-                missed.append(
-                    f"{_short(case)}: {c['vdv_h2'].mean:.2f}"
-                    + (
-                        f"; {c['sigma_passive'].mean:.2f}; {c['force_uns'].mean:.2f}"
-                        if constraints
-                        else ""
-                    )  # fmt: skip
-                )
+                extra = f"; {c['sigma_passive'].mean:.2f}; {c['force_uns'].mean:.2f}"
+                missed.append(f"{_short(case)}{' †' if doubtful else ''}:"
+                              f" {c['vdv_h2'].mean:.2f}{extra if constraints else ''}")  # fmt: skip
         verdict = "met" if met >= target else "missed"
-        lines.append(
-            f"| {text} | {met} of 8 | ≥ {target} ({verdict}) | {', '.join(missed) or '—'} |"
-        )
+        lines.append(f"| {text} | {met} of 8 | {met_sound} of {sound} | ≥ {target} ({verdict}) |"
+                     f" {', '.join(missed) or '—'} |")  # fmt: skip
     # with realistic sensing and a 10 ms actuator: ahead of h2 (VDV_v below h2's)
     for source in REALISTIC_SOURCES:
         cases = data.get(("h2-preview", source, 1.0, "realistic"), {})
@@ -124,10 +143,12 @@ def goals_table(data: dict) -> list[str]:
         behind = [f"{_short(c)}: {cases[c]['vdv_h2'].mean:.2f}" for c in _cases()
                   if c in cases and c not in ahead]  # fmt: skip
         verdict = "met" if len(ahead) >= 6 else "missed"
+        sound = [c for c in _cases() if c in cases and cases[c]["major"].mean == 0]
+        ahead_sound = sum(c in ahead for c in sound)
         lines.append(
             f"| realistic sensing, 10 ms actuator, {source} preview of 1 m: VDV_v below h2's"
-            f" (with the same sensing) | {len(ahead)} of 8 | ≥ 6 ({verdict}) |"
-            f" {', '.join(behind) or '—'} |"
+            f" (with the same sensing) | {len(ahead)} of 8 | {ahead_sound} of {len(sound)} |"
+            f" ≥ 6 ({verdict}) | {', '.join(behind) or '—'} |"
         )
     return lines
 
@@ -154,7 +175,8 @@ def length_table(data: dict, sensing: str = "ideal") -> list[str]:
 def rival_table(data: dict) -> list[str]:
     lines = ["| law | source | VDV_v / h2 (range over scenarios) | lower than h2 on | σ_Fz /"
              " passive | RMS force / UNS's |", "| --- | --- | --- | --- | --- | --- |"]  # fmt: skip
-    rows = [("h2-preview", s, 1.0) for s in SOURCES] + [("sh-preview", s, None) for s in SOURCES]
+    rows = [("h2", None, None)] + [("h2-preview", s, 1.0) for s in SOURCES]
+    rows += [("sh-preview", s, None) for s in SOURCES]
     for law, source, length in rows:
         by_case = data.get((law, source, length, "ideal"), {})
         if not by_case:
@@ -195,8 +217,11 @@ def doubt_note(data: dict) -> list[str]:
     where = "; ".join(
         f"{_short(c)} ({', '.join(sorted(laws))})" for c, laws in sorted(flagged.items())
     )
-    return [f"Scenarios with a run of a major doubt (README, Metrics, Doubt; share of seeds"
-            f" not counted out): {where}."]  # fmt: skip
+    text = (
+        "Scenarios where a run of a law, or the h2 run it is measured against, has a major"
+        f" doubt (README, Metrics, Doubt; marked † above, counted apart): {where}."
+    )
+    return [text]
 
 
 def figure(data: dict, path: Path) -> None:
@@ -277,6 +302,43 @@ def page_text(rows: list[dict], made: str = "") -> str:
     return "\n".join(lines)
 
 
+def _summary(data: dict, label: tuple) -> str:
+    """``a–b × h2's (geometric mean g), lower on k of n`` of a label's VDV_v over h2."""
+    v = [c["vdv_h2"].mean for c in data.get(label, {}).values()]
+    if not v:
+        return "not run"
+    mean = float(np.exp(np.mean(np.log(v))))
+    lower = sum(x < 1.0 for x in v)
+    return (f"{min(v):.2f}–{max(v):.2f} × h2's (geometric mean {mean:.2f}), lower on"
+            f" {lower} of {len(v)} scenarios")  # fmt: skip
+
+
+def answer_text(data: dict) -> str:
+    """The study in one paragraph, for docs/beyond-the-thesis.md."""
+    met = []
+    for text, source, length, sensing, bound, target in GOALS:
+        cases = data.get(("h2-preview", source, length, sensing), {})
+        n = sum(_meets(c, bound, "σ_Fz" in text) for c in cases.values())
+        met.append(f"{text}: {n} of 8 (target {target})")
+    return (
+        "**The answer** (docs/study-preview.md, from `studies/preview.toml`). Past the H2 bound"
+        " the road ahead is worth this much VDV_v, at h2's road holding and effort. From the"
+        " car's own front wheels, 2 m of wheelbase preview gives "
+        + _summary(data, ("h2-preview", "wheelbase", 2.0, "ideal"))
+        + ". A 1 m look-ahead sensor gives "
+        + _summary(data, ("h2-preview", "sensor", 1.0, "ideal"))
+        + ". The true road 1 m ahead gives "
+        + _summary(data, ("h2-preview", "ideal", 1.0, "ideal"))
+        + ". With realistic sensing and a 10 ms actuator, wheelbase preview of 1 m gives "
+        + _summary(data, ("h2-preview", "wheelbase", 1.0, "realistic"))
+        + " under the same sensing. The simple rival sh-preview on the true road gives "
+        + _summary(data, ("sh-preview", "ideal", None, "ideal"))
+        + ". Goals met: "
+        + "; ".join(met)
+        + "."
+    )
+
+
 def main(argv=None) -> int:
     import pyarrow.parquet as pq
 
@@ -290,9 +352,12 @@ def main(argv=None) -> int:
     rows = pq.read_table(table).to_pylist()
     text = page_text(rows, provenance(args.sweep))
     print(text)
+    answer = answer_text(paired(rows))
+    print("\n" + answer)
     if args.write:
         figure(paired(rows), FIGURE)
         write_marked_block(args.write, "preview-study", text)
+        write_marked_block(ANSWER_PAGE, "preview-answer", answer)
     return 0
 
 

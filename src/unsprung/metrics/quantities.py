@@ -35,7 +35,7 @@ class Quantity:
     per_wheel: bool = False
 
 
-#: The ride metrics of the thesis (§2.8), in the order of its tables.
+#: The ride metrics of the thesis (§2.8), in the order of its tables, and the RMS force.
 KPIS = (
     Quantity("a_peak", "m/s²", "max |a| of the unweighted CoG vertical acceleration"),
     Quantity(
@@ -55,6 +55,13 @@ KPIS = (
         "sigma_fz", "–", "eq. 2.16, RMS of (F_z − F_z0)/F_z0 per wheel, averaged", per_wheel=True
     ),
     Quantity("e_c", "N", "eq. 2.17, max |F_c| per wheel, averaged", per_wheel=True),
+    Quantity(
+        "f_c_rms",
+        "N",
+        "RMS of the control force F_c per wheel over the scored section, averaged (beyond the"
+        " thesis: the effort an H2 design constrains)",
+        per_wheel=True,
+    ),
 )
 
 #: What a run reports besides the thesis's metrics: its checks and the controller's modes.
@@ -75,12 +82,6 @@ RUN_CHECKS = (
     Quantity("lateral_max_m", "m", "largest lateral offset of the car from the road's centre line"),
     Quantity(
         "slip_share_max", "–", "largest share over the wheels of the scored time with |slip| > 5 %"
-    ),
-    Quantity(
-        "f_c_rms",
-        "N",
-        "RMS of the control force F_c per wheel over the scored section, averaged",
-        per_wheel=True,
     ),
     Quantity("saturation", "–", "share of corner-time with an actuator at its force limit"),
     Quantity("stop_hits", "", "bump- and rebound-stop engagements, four corners, scored section"),
