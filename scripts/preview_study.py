@@ -260,6 +260,45 @@ def figure(data: dict, path: Path) -> None:
     plt.close(fig)
 
 
+def closed_form_table() -> list[str]:
+    """What the quarter-car closed form says preview is worth: the RMS of Wv-weighted
+    comfort over h2's (the square root of the power ratio) at the same road holding and
+    effort, under white road velocity, for each speed and length — the front corner of the
+    full car's equivalent quarter car and the Table 3.2 quarter car."""
+    from unsprung.car.vehicle import build_car
+    from unsprung.control.h2 import design_for_constraints, h2_indices
+    from unsprung.linear.quarter_car import IWM
+
+    _, info = build_car()
+    cars = {"Table 3.2 quarter car": IWM, "full car, front corner": info.quarter_cars()[0],
+            "full car, rear corner": info.quarter_cars()[2]}  # fmt: skip
+    lines = ["| quarter car | " + " | ".join(f"{v:g} km/h, {length:g} m" for v in SPEEDS
+                                         for length in LENGTHS) + " |",
+             "|" + " --- |" * (1 + len(SPEEDS) * len(LENGTHS))]  # fmt: skip
+    for name, qc in cars.items():
+        base = h2_indices(qc, design_for_constraints(qc, "wv", 1.0, 1.0, 1.0, 1e-7))["comfort"]
+        cells = []
+        for v in SPEEDS:
+            for length in LENGTHS:
+                tau = round(length / (v / 3.6) / 1e-3) * 1e-3  # the chain's whole periods
+                d = design_for_constraints(qc, "wv", 1.0, 1.0, 1.0, 1e-7, tau)
+                cells.append(f"{math.sqrt(h2_indices(qc, d, tau)['comfort'] / base):.2f}")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    # what holds it back: the effort constraint (the front corner, 60 km/h, 2 m)
+    qc, tau = cars["full car, front corner"], 0.12
+    lines += ["", "The same on the full car's front corner at 60 km/h with 2 m of preview, with"
+              " more RMS force allowed than UNS's:", "",
+              "| RMS force / UNS's | h2's comfort / passive's (power) | with preview | RMS ratio |",
+              "| --- | --- | --- | --- |"]  # fmt: skip
+    for ratio in (1.0, 2.0, 4.0):
+        h2 = h2_indices(qc, design_for_constraints(qc, "wv", 1.0, 1.0, ratio, 1e-7))["comfort"]
+        d = design_for_constraints(qc, "wv", 1.0, 1.0, ratio, 1e-7, tau)
+        with_preview = h2_indices(qc, d, tau)["comfort"]
+        lines.append(f"| {ratio:g} | {h2:.3f} | {with_preview:.3f} |"
+                     f" {math.sqrt(with_preview / h2):.2f} |")  # fmt: skip
+    return lines
+
+
 def provenance(sweep: Path) -> str:
     """Where and when the sweep ran: the machine's CPUs, MuJoCo's version, the table's date."""
     import datetime
@@ -282,6 +321,13 @@ def page_text(rows: list[dict], made: str = "") -> str:
         "### Goals",
         "",
         *goals_table(data),
+        "",
+        "### What the closed form expects",
+        "",
+        "The weighted comfort's RMS with the optimal preview over h2's, at the same road"
+        " holding and RMS force, on a road of white velocity (`unsprung.control.preview`):",
+        "",
+        *closed_form_table(),
         "",
         "### VDV_v over h2 against preview length (ideal sensing)",
         "",
