@@ -92,6 +92,11 @@ def paired(rows: list[dict]) -> dict[tuple, dict[tuple, dict[str, Interval]]]:
     }
 
 
+def _ratio(x: float) -> str:
+    """A ratio to two decimals, to three where two would read 1.00."""
+    return f"{x:.3f}" if abs(x - 1.0) < 0.005 else f"{x:.2f}"
+
+
 def _cases() -> list[tuple[str, float]]:
     return [(road, speed) for speed in SPEEDS for road in ROADS]
 
@@ -139,15 +144,17 @@ def goals_table(data: dict) -> list[str]:
     # with realistic sensing and a 10 ms actuator: ahead of h2 (VDV_v below h2's)
     for source in REALISTIC_SOURCES:
         cases = data.get(("h2-preview", source, 1.0, "realistic"), {})
-        ahead = [case for case in _cases() if case in cases and cases[case]["vdv_h2"].mean < 1.0]
-        behind = [f"{_short(c)}: {cases[c]['vdv_h2'].mean:.2f}" for c in _cases()
+        # ahead: the whole 95 % interval over the seeds below h2's
+        ahead = [case for case in _cases() if case in cases and cases[case]["vdv_h2"].high < 1.0]
+        behind = [f"{_short(c)}: {_ratio(cases[c]['vdv_h2'].mean)}" for c in _cases()
                   if c in cases and c not in ahead]  # fmt: skip
         verdict = "met" if len(ahead) >= 6 else "missed"
         sound = [c for c in _cases() if c in cases and cases[c]["major"].mean == 0]
         ahead_sound = sum(c in ahead for c in sound)
         lines.append(
             f"| realistic sensing, 10 ms actuator, {source} preview of 1 m: VDV_v below h2's"
-            f" (with the same sensing) | {len(ahead)} of 8 | {ahead_sound} of {len(sound)} |"
+            f" (with the same sensing; the 95 % interval below 1) | {len(ahead)} of 8 |"
+            f" {ahead_sound} of {len(sound)} |"
             f" ≥ 6 ({verdict}) | {', '.join(behind) or '—'} |"
         )
     return lines
@@ -162,7 +169,7 @@ def length_table(data: dict, sensing: str = "ideal") -> list[str]:
     for source in SOURCES:
         for length in LENGTHS:
             by_case = data.get(("h2-preview", source, length, sensing), {})
-            cells = [f"{by_case[c]['vdv_h2'].mean:.2f}" if c in by_case else "—" for c in cases]
+            cells = [_ratio(by_case[c]["vdv_h2"].mean) if c in by_case else "—" for c in cases]
             sig = [by_case[c]["sigma_passive"].mean for c in cases if c in by_case]
             force = [by_case[c]["force_uns"].mean for c in cases if c in by_case]
             span = lambda v: f"{min(v):.2f}–{max(v):.2f}" if v else "—"  # noqa: E731
@@ -173,7 +180,8 @@ def length_table(data: dict, sensing: str = "ideal") -> list[str]:
 
 
 def rival_table(data: dict) -> list[str]:
-    lines = ["| law | source | VDV_v / h2 (range over scenarios) | lower than h2 on | σ_Fz /"
+    lines = ["| law | source | VDV_v / h2 (range over scenarios) | lower than h2 on (95 % interval"
+             " below 1) | σ_Fz /"
              " passive | RMS force / UNS's |", "| --- | --- | --- | --- | --- | --- |"]  # fmt: skip
     rows = [("h2", None, None)] + [("h2-preview", s, 1.0) for s in SOURCES]
     rows += [("sh-preview", s, None) for s in SOURCES]
@@ -185,7 +193,7 @@ def rival_table(data: dict) -> list[str]:
         sig = [by_case[c]["sigma_passive"].mean for c in _cases() if c in by_case]
         force = [by_case[c]["force_uns"].mean for c in _cases() if c in by_case]
         name = law + (f" {length:g} m" if length else "")
-        lower = sum(v < 1.0 for v in vdv)
+        lower = sum(by_case[c]["vdv_h2"].high < 1.0 for c in _cases() if c in by_case)
         lines.append(f"| {name} | {source or '—'} | {min(vdv):.2f}–{max(vdv):.2f} |"
                      f" {lower} of {len(vdv)} | {min(sig):.2f}–{max(sig):.2f} |"
                      f" {min(force):.2f}–{max(force):.2f} |")  # fmt: skip
@@ -199,7 +207,7 @@ def realistic_table(data: dict) -> list[str]:
     rows = [("h2-preview", s, 1.0) for s in REALISTIC_SOURCES]
     for law, source, length in rows:
         by_case = data.get((law, source, length, "realistic"), {})
-        cells = [f"{by_case[c]['vdv_h2'].mean:.2f}" if c in by_case else "—" for c in cases]
+        cells = [_ratio(by_case[c]["vdv_h2"].mean) if c in by_case else "—" for c in cases]
         name = f"{law} {source}" + (f" {length:g} m" if length else "")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return lines
@@ -350,13 +358,14 @@ def page_text(rows: list[dict], made: str = "") -> str:
 
 def _summary(data: dict, label: tuple) -> str:
     """``a–b × h2's (geometric mean g), lower on k of n`` of a label's VDV_v over h2."""
-    v = [c["vdv_h2"].mean for c in data.get(label, {}).values()]
+    cells = list(data.get(label, {}).values())
+    v = [c["vdv_h2"].mean for c in cells]
     if not v:
         return "not run"
     mean = float(np.exp(np.mean(np.log(v))))
-    lower = sum(x < 1.0 for x in v)
-    return (f"{min(v):.2f}–{max(v):.2f} × h2's (geometric mean {mean:.2f}), lower on"
-            f" {lower} of {len(v)} scenarios")  # fmt: skip
+    lower = sum(c["vdv_h2"].high < 1.0 for c in cells)  # the whole 95 % interval
+    return (f"{_ratio(min(v))}–{_ratio(max(v))} × h2's (geometric mean {mean:.2f}), lower"
+            f" (the 95 % interval) on {lower} of {len(v)} scenarios")  # fmt: skip
 
 
 def answer_text(data: dict) -> str:
