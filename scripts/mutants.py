@@ -1209,6 +1209,14 @@ MUTANTS: list[Mutant] = [
         ("tests/test_preview.py::test_sh_preview_cancels_a_road_its_wheels_follow",),
     ),
     Mutant(
+        "report-preview-sentence-always",
+        "the report's discussion says preview laws ran whatever ran",
+        "src/unsprung/study/report/discussion.py",
+        "preview = [c for c in controllers if c in PREVIEW_LAWS]",
+        "preview = list(PREVIEW_LAWS)",
+        ("tests/test_report.py::test_the_discussion_says_a_preview_law_reads_the_road_ahead",),
+    ),
+    Mutant(
         "f-c-rms-not-squared",
         "the RMS control force is the mean force",
         "src/unsprung/car/trace.py",

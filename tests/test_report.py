@@ -404,3 +404,19 @@ def test_ratios_are_shown_to_the_precision_their_seeds_support():
     assert _fmt_interval(Interval(0.9, 0.896, 0.904, 8)) == "0.9000 [0.8960, 0.9040]"  # ±0.004
     rows = [_row("passive"), _row("sh", 0.9123)]
     assert "| SH | 0.91 | 0.91 | 0.91 | 1.00 |" in _summary(rows)  # a_peak … σ_Fz / passive
+
+
+def test_the_discussion_says_a_preview_law_reads_the_road_ahead():
+    # a law that knows the road ahead is not comparable with the thesis's: the discussion
+    # says so when one ran, and not otherwise
+    from types import SimpleNamespace
+
+    from unsprung.car.config import SimConfig
+    from unsprung.study.report.discussion import _control
+
+    settings = SimpleNamespace(config=SimConfig())
+    (with_preview,) = _control(settings, ["passive", "h2", "h2-preview"])
+    assert "`h2-preview` also reads the road ahead" in with_preview
+    assert "study-preview.md" in with_preview
+    (without,) = _control(settings, ["passive", "h2"])
+    assert "road ahead" not in without

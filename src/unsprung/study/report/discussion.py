@@ -142,6 +142,10 @@ def _roads(roads) -> list[str]:
     ]
 
 
+#: The laws with road preview (unsprung.control.preview_laws).
+PREVIEW_LAWS = ("h2-preview", "sh-preview")
+
+
 def _control(settings, controllers: list[str]) -> list[str]:
     rate = 1.0 / settings.config.control_dt
     text = (
@@ -151,4 +155,13 @@ def _control(settings, controllers: list[str]) -> list[str]:
     )
     if any(c.startswith("stft") for c in controllers):
         text += " The STFT samples its corner's sprung acceleration at 100 Hz."
+    preview = [c for c in controllers if c in PREVIEW_LAWS]
+    if preview:
+        names = " and ".join(f"`{c}`" for c in preview)
+        text += (
+            f" {names} also {'read' if len(preview) > 1 else 'reads'} the road ahead (from the"
+            " front wheels, a look-ahead sensor or"
+            " the true road), which no thesis law knows: they are measured against `h2`, the"
+            " bound of the laws that do not, in docs/study-preview.md."
+        )
     return [text]
