@@ -492,3 +492,17 @@ def test_preview_on_the_full_car_buys_comfort_at_the_same_road_holding():
     assert wheelbase["vdv_v"] < 0.97 * h2["vdv_v"]
     for run in (ideal, wheelbase):
         assert run["sigma_fz"] < 1.03 * h2["sigma_fz"]
+
+
+def test_bad_preview_parameters_are_refused_when_the_law_is_built():
+    # before any run (a sweep builds each law once to fail its runs with the reason)
+    for params, field in (
+        ({"source": "lidar"}, "source must be one of wheelbase, sensor, ideal"),
+        ({"preview_m": -1.0}, "preview_m must be a number ≥ 0 m, got -1.0"),
+        ({"sensor_resolution_m": 0.0}, "resolution_m must be a finite number > 0"),
+        ({"sensor_noise_m": float("nan")}, "sensor_noise_m must be a number ≥ 0"),
+    ):
+        with pytest.raises(ValueError, match=field):
+            build_controller("h2-preview", [IWM] * 4, **params)
+    with pytest.raises(ValueError, match="lead_s must be a number ≥ 0 s"):
+        build_controller("sh-preview", [IWM] * 4, lead_s=-0.1)

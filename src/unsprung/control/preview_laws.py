@@ -42,23 +42,32 @@ SH_PREVIEW_SLOPE_PERIODS = 4
 def _non_negative(law: Controller, name: str, unit: str) -> float:
     value = law.params[name]
     if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value < math.inf:
-        raise ValueError(f"{law.name}: {name} must be a number ≥ 0 {unit}, got {value!r}")
+        who = law.name or type(law).__name__
+        raise ValueError(f"{who}: {name} must be a number ≥ 0 {unit}, got {value!r}")
     return float(value)
+
+
+def _sensor(law: Controller) -> PreviewSensor:
+    """The law's source and look-ahead sensor from its parameters, checked (a bad one is a
+    ValueError naming itself, raised when the law is built, before any run)."""
+    who = law.name or type(law).__name__
+    source = law.params["source"]
+    if source not in SOURCES:
+        raise ValueError(f"{who}: source must be one of {', '.join(SOURCES)}, got {source!r}")
+    fields = ("noise_m", "resolution_m", "latency_s", "range_m")
+    values = {f: _non_negative(law, f"sensor_{f}", "") for f in fields}
+    sensor = PreviewSensor(**values, seed=int(law.params["sensor_seed"]))
+    try:
+        sensor.check()
+    except ValueError as exc:
+        raise ValueError(f"{who}: {exc}") from None
+    return sensor
 
 
 def _road_ahead(law: Controller, view: RoadView, preview_m) -> RoadAhead:
     """The law's road source for ``view``'s cars, ``preview_m`` (m, per car or one for all)
-    ahead, from its parameters (a bad one names itself)."""
-    source = law.params["source"]
-    if source not in SOURCES:
-        raise ValueError(f"{law.name}: source must be one of {', '.join(SOURCES)}, got {source!r}")
-    sensor = PreviewSensor(
-        noise_m=float(law.params["sensor_noise_m"]),
-        resolution_m=float(law.params["sensor_resolution_m"]),
-        latency_s=float(law.params["sensor_latency_s"]),
-        range_m=float(law.params["sensor_range_m"]),
-        seed=int(law.params["sensor_seed"]),
-    )
+    ahead, from its parameters."""
+    source, sensor = law.params["source"], _sensor(law)
     lengths = chain_lengths(source, preview_m, view.target_speed, law.dt_control)
     try:
         return RoadAhead(source, view, lengths, law.dt_control, sensor)
@@ -74,6 +83,8 @@ class H2Preview(H2):
 
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
+        _sensor(self)
+        _non_negative(self, "preview_m", "m")
         self._road: RoadAhead | None = None
 
     def _design(self, corner: int, preview_s: float):
@@ -138,6 +149,9 @@ class SkyhookPreview(Controller):
 
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
+        _sensor(self)
+        _non_negative(self, "lead_s", "s")
+        _non_negative(self, "cutoff_hz", "Hz")
         self.k_s = np.array([c.k_s for c in corners])
         self._road: RoadAhead | None = None
 
