@@ -1217,6 +1217,14 @@ MUTANTS: list[Mutant] = [
         ("tests/test_report.py::test_the_discussion_says_a_preview_law_reads_the_road_ahead",),
     ),
     Mutant(
+        "road-roughness-unbounded",
+        "a road may state any roughness coefficient (its heights overflow to inf)",
+        "src/unsprung/road/spec.py",
+        'A = t.number("A_m3", positive=True, maximum=ROUGHNESS_MAX_M3)',
+        'A = t.number("A_m3", positive=True)',
+        ("tests/test_road_spec.py",),
+    ),
+    Mutant(
         "f-c-rms-not-squared",
         "the RMS control force is the mean force",
         "src/unsprung/car/trace.py",

@@ -105,6 +105,8 @@ CASES = [
     ("negative", "length_m = 20.0", "length_m = -20.0", ["'length_m'", "-20"]),
     ("zero_a", "A_m3 = 2.0e-6", "A_m3 = 0.0", ["'surface.roughness.A_m3'", "> 0", "0"]),
     ("negative_a", "A_m3 = 2.0e-6", "A_m3 = -1e-6", ["'surface.roughness.A_m3'", "-1e-06"]),
+    # so rough the synthesised heights would overflow to inf (found by the fuzzer)
+    ("huge_a", "A_m3 = 2.0e-6", "A_m3 = 9.1e74", ["'surface.roughness.A_m3'", "9.1e+74"]),
     (
         "feature_type",
         'type = "potholes"',

@@ -35,6 +35,8 @@ ISO8608_G0_M3 = {
 }
 #: Reference spatial frequency of ISO 8608, cycles/m.
 ISO8608_PHI0_CPM = 0.1
+#: The largest roughness coefficient a road may state, m³ (``_roughness``).
+ROUGHNESS_MAX_M3 = 1.0
 #: ISO 8608 waviness: G(φ) = G(φ0)·(φ/φ0)^-2.
 ISO8608_N = 2.0
 
@@ -294,7 +296,9 @@ class _Table:
 
 
 def _roughness(t: _Table, nyquist_cpm: float) -> Roughness:
-    A = t.number("A_m3", positive=True)
+    # at most 1 m³: 1500 × the top of ISO 8608's class H (6.6e-4 m³ at n = 2), and far
+    # below where the synthesised heights would overflow (a fuzzed 9e74 gave inf)
+    A = t.number("A_m3", positive=True, maximum=ROUGHNESS_MAX_M3)
     n = t.number("n", positive=True, maximum=6.0)
     band = _band(t, nyquist_cpm)
     fit_to = t.string("fit_to", "layer", choices=("layer", "profile"))
