@@ -21,8 +21,10 @@ import math
 import sys
 from pathlib import Path
 
+from unsprung.errors import InputError
 from unsprung.fileio import write_marked_block
 from unsprung.study.ensemble import REPRODUCED, interval, verdict
+from unsprung.study.sweep.table import sweep_rows
 from unsprung.study.thesis import COLUMNS, full_car_table
 
 KPIS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz")
@@ -182,16 +184,15 @@ def _detail(data: dict) -> list[str]:
 
 
 def main(argv=None) -> int:
-    import pyarrow.parquet as pq
-
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep", type=Path, help="the sweep's output directory (runs.parquet)")
     ap.add_argument("--write", type=Path, metavar="PAGE", help="put the tables into PAGE")
     args = ap.parse_args(argv)
-    table = args.sweep / "runs.parquet"
-    if not table.is_file():
-        raise SystemExit(f"frs_forensics: error: {table}: no such file (run the sweep first)")
-    text = page_text(pq.read_table(table).to_pylist())
+    try:
+        rows = sweep_rows(args.sweep)
+    except InputError as exc:
+        raise SystemExit(f"frs_forensics: error: {exc}") from None
+    text = page_text(rows)
     print(text)
     if args.write:
         write_marked_block(args.write, "frs-forensics", text)

@@ -21,8 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
+from unsprung.errors import InputError
 from unsprung.fileio import write_marked_block
 from unsprung.study.ensemble import Interval, interval
+from unsprung.study.sweep.table import sweep_rows
 
 FIGURE = Path("docs/figures/preview_length.png")
 #: The page the study's one-paragraph answer goes to (between its preview-answer markers).
@@ -319,8 +321,9 @@ def provenance(sweep: Path) -> str:
             f" `unsprung sweep studies/preview.toml --out {sweep}`.")  # fmt: skip
 
 
-def page_text(rows: list[dict], made: str = "") -> str:
-    data = paired(rows)
+def page_text(rows: list[dict], data: dict, made: str = "") -> str:
+    """The page's tables from the sweep's ``rows`` and their pairing ``data``
+    (:func:`paired`)."""
     seeds = sorted({r["seed"] for r in rows})
     lines = [
         f"{made} {len(rows)} runs, {len(seeds)} road seeds; ratios are means over the seeds"
@@ -395,22 +398,21 @@ def answer_text(data: dict) -> str:
 
 
 def main(argv=None) -> int:
-    import pyarrow.parquet as pq
-
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep", type=Path, help="the sweep's output directory (runs.parquet)")
     ap.add_argument("--write", type=Path, metavar="PAGE", help="put the tables into PAGE")
     args = ap.parse_args(argv)
-    table = args.sweep / "runs.parquet"
-    if not table.is_file():
-        raise SystemExit(f"preview_study: error: {table}: no such file (run the sweep first)")
-    rows = pq.read_table(table).to_pylist()
-    text = page_text(rows, provenance(args.sweep))
+    try:
+        rows = sweep_rows(args.sweep)
+    except InputError as exc:
+        raise SystemExit(f"preview_study: error: {exc}") from None
+    data = paired(rows)
+    text = page_text(rows, data, provenance(args.sweep))
     print(text)
-    answer = answer_text(paired(rows))
+    answer = answer_text(data)
     print("\n" + answer)
     if args.write:
-        figure(paired(rows), FIGURE)
+        figure(data, FIGURE)
         write_marked_block(args.write, "preview-study", text)
         write_marked_block(ANSWER_PAGE, "preview-answer", answer)
     return 0

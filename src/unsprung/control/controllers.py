@@ -183,14 +183,24 @@ class H2(Controller):
         self._sampling_checked = True
 
     def force(self, s):
+        return self._feedback(s, self._k_plant, self._k_filter, "scw,cw->sc")
+
+    def _feedback(self, s, k, k_filter, subscripts: str):
+        """``−K X``: the plant gains ``k`` (…, 4) on the sensed state and ``k_filter`` on the
+        weighting filters' states, updated here (``subscripts``: the einsum of the latter,
+        per corner or per car and corner)."""
         if not self._sampling_checked:
             self._check_sampling()
         # the filters first: the sensed acceleration is the mean over the last step
         u = np.stack((s.zs_ddot, s.tyre_defl), axis=-1)
         self._x_w = self._x_w @ self._phi.T + u @ self._gamma.T
-        k = self._k_plant
-        f = -(k[:, 0] * s.stroke + k[:, 1] * s.zs_dot + k[:, 2] * s.tyre_defl + k[:, 3] * s.zu_dot)
-        return f - np.einsum("scw,cw->sc", self._x_w, self._k_filter)
+        f = -(
+            k[..., 0] * s.stroke
+            + k[..., 1] * s.zs_dot
+            + k[..., 2] * s.tyre_defl
+            + k[..., 3] * s.zu_dot
+        )
+        return f - np.einsum(subscripts, self._x_w, k_filter)
 
 
 class SemiActive(Controller):

@@ -66,8 +66,8 @@ def _sensor(law: Controller) -> PreviewSensor:
 
 def _road_ahead(law: Controller, view: RoadView, preview_m) -> RoadAhead:
     """The law's road source for ``view``'s cars, ``preview_m`` (m, per car or one for all)
-    ahead, from its parameters."""
-    source, sensor = law.params["source"], _sensor(law)
+    ahead, from its parameters (its sensor checked when it was built)."""
+    source, sensor = law.params["source"], law.preview_sensor
     lengths = chain_lengths(source, preview_m, view.target_speed, law.dt_control)
     try:
         return RoadAhead(source, view, lengths, law.dt_control, sensor)
@@ -83,7 +83,7 @@ class H2Preview(H2):
 
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
-        _sensor(self)
+        self.preview_sensor = _sensor(self)
         _non_negative(self, "preview_m", "m")
         self._road: RoadAhead | None = None
 
@@ -125,18 +125,7 @@ class H2Preview(H2):
             if not hasattr(self, "_weights"):
                 raise ValueError(f"{self.name}: no road attached (the law runs on the full car)")
             return super().force(s)
-        if not self._sampling_checked:
-            self._check_sampling()
-        u = np.stack((s.zs_ddot, s.tyre_defl), axis=-1)
-        self._x_w = self._x_w @ self._phi.T + u @ self._gamma.T
-        k = self._k_sim
-        f = -(
-            k[..., 0] * s.stroke
-            + k[..., 1] * s.zs_dot
-            + k[..., 2] * s.tyre_defl
-            + k[..., 3] * s.zu_dot
-        )
-        f -= np.einsum("scw,scw->sc", self._x_w, self._k_w_sim)
+        f = self._feedback(s, self._k_sim, self._k_w_sim, "scw,scw->sc")
         self._road.update(s)
         return f + self._road.dot(self._weights)
 
@@ -149,7 +138,7 @@ class SkyhookPreview(Controller):
 
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
-        _sensor(self)
+        self.preview_sensor = _sensor(self)
         _non_negative(self, "lead_s", "s")
         _non_negative(self, "cutoff_hz", "Hz")
         self.k_s = np.array([c.k_s for c in corners])

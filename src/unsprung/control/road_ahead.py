@@ -162,7 +162,7 @@ class RoadAhead:
             self._push(x_now - age * step + (self._ages * step))  # (age 0: the first call's)
         # chain entry j of a corner is the ring's entry of age (length − j) + lag
         j = np.arange(self.n_max + 1)
-        age = self.lengths[..., None] - j + (lag if self.source == "sensor" else 0)
+        age = self.lengths[..., None] - j + lag
         self._take = np.clip(self._width - 1 - age, 0, self._width - 1)
 
     def _measure(self, x: np.ndarray) -> np.ndarray:

@@ -19,6 +19,17 @@ PARQUET = "runs.parquet"
 CSV = "runs.csv"
 
 
+def sweep_rows(out: Path) -> list[dict]:
+    """The rows of a sweep's ``out/runs.parquet`` in arrival order, as the page scripts read
+    them; a missing or foreign table is an :class:`InputError` naming it."""
+    path = Path(out) / PARQUET
+    if not path.is_file():
+        raise InputError(f"{path}: no such file (run the sweep first)")
+    table = RunTable(out, [])
+    table.load()
+    return table.ordered()
+
+
 class RunTable:
     """The rows of ``out/runs.parquet`` and ``out/runs.csv``, by run id, in arrival order."""
 
