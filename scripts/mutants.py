@@ -121,6 +121,12 @@ VARIANT = "tests/test_road_variant.py"
 DOUBT = "tests/test_doubt.py"
 PROGRESS = "tests/test_progress.py"
 IRI = "tests/test_iri.py"
+JOINT_FIT = "src/unsprung/study/joint_fit.py"
+JOINT_FIT_TESTS = "tests/test_joint_fit.py"
+SWEEP_ROAD_FIELD = (
+    "tests/test_sweep.py::test_a_road_field_applies_to_the_roads_that_have_it_and_reaches"
+    "_their_variants"
+)
 ISO2631 = "tests/test_iso2631.py"
 
 LAWS = "src/unsprung/control/laws.py"
@@ -439,7 +445,8 @@ MUTANTS: list[Mutant] = [
         "tyre-enveloping-is-rigid",
         "--tyre enveloping builds the rigid disc's surface",
         "src/unsprung/car/tyre.py",
-        "        return road.cam_envelope(*cam_axes(radius), TYRE_WIDTH_M) + radius",
+        "        return road.cam_envelope(*cam_axes(radius, envelope_scale), TYRE_WIDTH_M)"
+        " + radius",
         '        return road.envelope(radius, TYRE_WIDTH_M, shape="disc") + radius',
         (TYRE_ENVELOPE,),
     ),
@@ -1708,6 +1715,144 @@ MUTANTS: list[Mutant] = [
         "a = 1.0 - math.exp(-2 * math.pi * cutoff * self.dt_control)",
         "a = 1.0 - math.exp(-4 * math.pi**2 * cutoff * self.dt_control)",
         (CONTROL,),
+    ),
+    Mutant(
+        "variant-a-scale-ignored",
+        "a road variant's a_scale leaves the random layer's A as the file has it",
+        "src/unsprung/road/variant.py",
+        'rough["A_m3"] = rough["A_m3"] * factor(rough["n"]) * self.a_scale',
+        'rough["A_m3"] = rough["A_m3"] * factor(rough["n"])',
+        (VARIANT,),
+    ),
+    Mutant(
+        "variant-n-offset-sign",
+        "a road variant's slope offset is subtracted from n",
+        "src/unsprung/road/variant.py",
+        'rough["n"] = rough["n"] + self.n_offset',
+        'rough["n"] = rough["n"] - self.n_offset',
+        (VARIANT,),
+    ),
+    Mutant(
+        "variant-list-entry-first",
+        "a list field's entry by index sets the list's first entry",
+        "src/unsprung/road/variant.py",
+        "t[int(last)] = replace_value(entry, value)",
+        "t[0] = replace_value(entry, value)",
+        (VARIANT,),
+    ),
+    Mutant(
+        "sweep-road-field-on-every-road",
+        "a sweep's road field stays on the rows of roads without it",
+        "src/unsprung/study/sweep/spec.py",
+        """            if key not in kept:
+                out[f"road.{key}"] = None""",
+        """            if False:
+                out[f"road.{key}"] = None""",
+        (SWEEP_ROAD_FIELD,),
+    ),
+    Mutant(
+        "sweep-tilt-not-passed",
+        "a sweep run's psd_n_offset does not reach its road variant",
+        "src/unsprung/study/sweep/spec.py",
+        'float(run["psd_a_scale"]), float(run["psd_n_offset"]),',
+        'float(run["psd_a_scale"]), 0.0,',
+        (SWEEP_ROAD_FIELD,),
+    ),
+    Mutant(
+        "cam-envelope-scale-ignored",
+        "the enveloping length leaves the cam's semi-axis along the road as Schmeitz fitted it",
+        "src/unsprung/car/tyre.py",
+        "return CAM_LENGTH * radius * envelope_scale, CAM_HEIGHT * radius, CAM_ORDER",
+        "return CAM_LENGTH * radius, CAM_HEIGHT * radius, CAM_ORDER",
+        (f"{TYRE_ENVELOPE}::test_wheel_centres_ride_the_tandem_over_a_pothole",),
+    ),
+    Mutant(
+        "tandem-envelope-scale-ignored",
+        "the enveloping length leaves the plant's tandem base as Schmeitz fitted it",
+        "src/unsprung/car/plant.py",
+        "CAM_SHIFT * self.cfg.envelope_scale, Q_RA1, Q_RA2, sensors.v_tyre,",
+        "CAM_SHIFT, Q_RA1, Q_RA2, sensors.v_tyre,",
+        (f"{TYRE_ENVELOPE}::test_wheel_centres_ride_the_tandem_over_a_pothole",),
+    ),
+    Mutant(
+        "calibration-tilt-not-applied",
+        "compare --calibration leaves the roads' A as the files have them",
+        "src/unsprung/study/compare.py",
+        'changes["a_scale"] = float(cal.get("psd_a_scale", 1.0))',
+        'changes["a_scale"] = 1.0',
+        (f"{ENSEMBLE}::test_a_calibration_changes_roads_and_car_as_its_file_says",),
+    ),
+    Mutant(
+        "calibration-envelope-not-applied",
+        "compare --calibration leaves the tyre's enveloping length at Schmeitz's",
+        "src/unsprung/study/compare.py",
+        'tyre = {k: cal[k] for k in ("tyre", "envelope_scale") if k in cal}',
+        'tyre = {k: cal[k] for k in ("tyre",) if k in cal}',
+        (f"{ENSEMBLE}::test_a_calibration_changes_roads_and_car_as_its_file_says",),
+    ),
+    Mutant(
+        "joint-fit-unit-log-ignored",
+        "a factor's unit coordinate is linear in it, not in its log",
+        JOINT_FIT,
+        "f = np.log if self.log else np.asarray",
+        "f = np.asarray",
+        (JOINT_FIT_TESTS,),
+    ),
+    Mutant(
+        "joint-fit-loo-uncorrected",
+        "the surrogates' leave-one-out error is the plain residual (no 1 - h correction)",
+        JOINT_FIT,
+        "resid = (y[ok, k] - basis @ beta) / (1.0 - np.diag(hat))",
+        "resid = y[ok, k] - basis @ beta",
+        (JOINT_FIT_TESTS,),
+    ),
+    Mutant(
+        "joint-fit-no-quadratic",
+        "the surrogates drop their squared terms",
+        JOINT_FIT,
+        "basis = np.hstack([np.ones((ok.sum(), 1)), u[ok][:, cols], u[ok][:, cols] ** 2])",
+        "basis = np.hstack([np.ones((ok.sum(), 1)), u[ok][:, cols], 0 * u[ok][:, cols]])",
+        (JOINT_FIT_TESTS,),
+    ),
+    Mutant(
+        "joint-fit-effect-slope",
+        "an unknown's effect at the fit leaves out the squared term's slope 2 gamma u",
+        JOINT_FIT,
+        "return self.coef[:, 1 : 1 + d] + 2.0 * self.coef[:, 1 + d :] * u",
+        "return self.coef[:, 1 : 1 + d] + self.coef[:, 1 + d :] * u",
+        (JOINT_FIT_TESTS,),
+    ),
+    Mutant(
+        "joint-fit-reach-ignored",
+        "every unknown reaches every output's surrogate",
+        JOINT_FIT,
+        "cols = np.flatnonzero(reach[k])",
+        "cols = np.arange(d)",
+        (JOINT_FIT_TESTS,),
+    ),
+    Mutant(
+        "joint-fit-profile-not-fixed",
+        "a profile leaves the unknown it holds free",
+        JOINT_FIT,
+        "[minimise(surrogates, outputs, {i: float(v)}, seed).e_predicted for v in levels]",
+        "[minimise(surrogates, outputs, {}, seed).e_predicted for v in levels]",
+        (JOINT_FIT_TESTS,),
+    ),
+    Mutant(
+        "calibration-study-reach-everywhere",
+        "the calibration page lets a corrugation spacing reach every road's outputs",
+        JOINT_FIT,
+        "reach[mine, i] = True",
+        "reach[:, i] = True",
+        ("tests/test_calibration_study.py",),
+    ),
+    Mutant(
+        "calibration-study-seed-mean-of-logs",
+        "the calibration page averages the seeds' logs instead of their ratios",
+        JOINT_FIT,
+        "return np.log(np.mean(np.exp(self.y_seeds), axis=0))",
+        "return np.mean(self.y_seeds, axis=0)",
+        ("tests/test_calibration_study.py",),
     ),
 ]
 

@@ -137,6 +137,7 @@ STUDY_LAYERS = {
     "columns": 0,
     "ensemble": 0,
     "calibration": 0,
+    "joint_fit": 0,
     "provenance": 0,
     "progress": 0,
     "report": 1,

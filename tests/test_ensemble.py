@@ -120,7 +120,10 @@ def test_a_calibration_changes_roads_and_car_as_its_file_says(tmp_path, monkeypa
         "psd_convention": "two-sided-cpm",
         "road": {"surface.roughness.band_cpm": [0.2, 20.0], "surface.features.*.spacing_m": 1.5},
         "vehicle": {"m_u": 40.0},
-        "tyre": "rigid",
+        "tyre": "enveloping",
+        "envelope_scale": 1.5,
+        "psd_a_scale": 0.5,
+        "psd_n_offset": 0.3,
     }
     monkeypatch.setattr(compare, "calibration", lambda name: cal if name else {})
     out = tmp_path / "out"
@@ -130,11 +133,12 @@ def test_a_calibration_changes_roads_and_car_as_its_file_says(tmp_path, monkeypa
     )  # fmt: skip
     (row,) = compare.run_compare(settings).rows
     # the same run built by hand: the road with the applicable changes (no features here, so
-    # no spacing), 40 kg corners, the rigid tyre
+    # no spacing; A × 2 × 0.5, n + 0.3), 40 kg corners, the tyre's envelope 1.5 × as long
     variant = RoadVariant(str(road), None, 1.0, "two-sided-cpm",
-                          (("surface.roughness.band_cpm", (0.2, 20.0)),))  # fmt: skip
+                          (("surface.roughness.band_cpm", (0.2, 20.0)),), 0.5, 0.3)  # fmt: skip
+    assert (variant.spec().roughness.A_m3, variant.spec().roughness.n) == (3.0e-5, 2.8)
     (alone,) = simulate_cases(
-        [Case(variant.load(), 60.0, "passive")], "iwm", SimConfig(tyre="rigid"),
+        [Case(variant.load(), 60.0, "passive")], "iwm", SimConfig(envelope_scale=1.5),
         vehicle_params={"m_u": 40.0},
     )  # fmt: skip
     assert row["vdv_v"] == pytest.approx(alone.kpis["vdv_v"], rel=1e-9)

@@ -77,3 +77,43 @@ def test_a_malformed_road_file_is_one_line_through_a_variant_too(tmp_path):
         RoadVariant(str(bad), seed=3).spec()
     with pytest.raises(InputError, match="invalid TOML"):
         applicable(str(bad), (("surface.roughness.n", 2.0),))
+
+
+def test_a_scale_and_slope_offset_reshape_the_random_layer_as_the_psd_says(rough):
+    from unsprung.road.spectrum import fit_power_law, track_psd
+
+    plain = RoadVariant(rough).load(use_cache=False)
+    four = RoadVariant(rough, a_scale=4.0).load(use_cache=False)
+    # the same phases with 4 × the PSD: every height twice (and the spec's A 4 ×)
+    np.testing.assert_allclose(four.z, 2.0 * plain.z, rtol=1e-9, atol=1e-15)
+    assert four.A_spec == pytest.approx(4.0 * 3.0e-5)
+    # a tilt of -0.5 pivots at 1 cycle/m: the built track's fitted slope is n - 0.5
+    # (5 % : the fit of one 20 m track's periodogram scatters by ±0.1 in n; the plain
+    # road's own fitted n is held to the same bound, so a bias of the fit cancels)
+    tilted = RoadVariant(rough, n_offset=-0.5).load(use_cache=False)
+    row = plain.z.shape[0] // 2
+    fits = {}
+    for name, road in (("plain", plain), ("tilted", tilted)):
+        phi, g = track_psd(road.z[row], road.x[1] - road.x[0])
+        fits[name] = fit_power_law(phi, g, (0.5, 10.0))
+    assert fits["tilted"][1] - fits["plain"][1] == pytest.approx(-0.5, abs=0.12)
+    # at the pivot the PSD is unchanged: the fitted A (G at 1 cycle/m) within the scatter
+    assert fits["tilted"][0] / fits["plain"][0] == pytest.approx(1.0, abs=0.3)
+    assert tilted.n_spec == pytest.approx(2.0)
+
+
+def test_tilting_needs_a_random_layer_and_numbers_in_range(rough):
+    for a_scale, n_offset, message in ((0.0, 0.0, "a_scale must be in"),
+                                       (1.0, 2.5, "n_offset must be in"),
+                                       (float("nan"), 0.0, "a_scale must be in")):  # fmt: skip
+        with pytest.raises(InputError, match=message):
+            RoadVariant(rough, a_scale=a_scale, n_offset=n_offset).spec()
+    with pytest.raises(InputError, match="a_scale or n_offset: needs surface.roughness"):
+        RoadVariant(str(load_road("flat").source), a_scale=2.0).spec()
+
+
+def test_one_entry_of_a_list_field_can_be_set(rough):
+    upper = RoadVariant(rough, overrides=(("surface.roughness.band_cpm.1", 5.0),)).spec()
+    assert tuple(upper.roughness.band_cpm) == (0.1, 5.0)
+    with pytest.raises(InputError, match=r"band_cpm.2: '2' is not an entry of the list"):
+        RoadVariant(rough, overrides=(("surface.roughness.band_cpm.2", 5.0),)).spec()

@@ -168,6 +168,13 @@ FATIGUE = "[base]\nroad = 'gerotek_fatigue'\nspeed_kmh = 60\n"
             FATIGUE + "[axes]\ncontroller = ['passive', 'lqr']\nc_a = [400]\n",
             "c_a: no controller of the sweep has an active gain",
         ),
+        (FATIGUE + "envelope_scale = 9\n", "base.envelope_scale = 9: SimConfig: envelope_scale"),
+        (FATIGUE + "[axes]\npsd_a_scale = [1, 0]\n", "axes.psd_a_scale = 0: road gerotek_fatigue"),
+        (FATIGUE + "psd_n_offset = 3\n", "base.psd_n_offset = 3: road gerotek_fatigue: n_offset"),
+        (
+            FATIGUE + "'road.surface.features.*.spacing_m' = 1.5\n",
+            "road.surface.features.*.spacing_m: no road of the sweep (gerotek_fatigue) has the",
+        ),
         ("[base\nroad = 1\n", "invalid TOML"),
         ("[runs]\n", "unknown table [runs]"),
     ],
@@ -181,6 +188,26 @@ def test_bad_specs_exit_2_with_one_line_before_any_run(tmp_path, capsys, body, m
     assert err.startswith("unsprung: error: ") and message in err, err
     assert len(err.splitlines()) == 1
     assert not out.exists()
+
+
+def test_a_road_field_applies_to_the_roads_that_have_it_and_reaches_their_variants(tmp_path):
+    spec = tmp_path / "mixed.toml"
+    spec.write_text(
+        "[base]\nspeed_kmh = 60\npsd_a_scale = 2.0\npsd_n_offset = -0.25\n[axes]\n"
+        "road = ['gerotek_fatigue', 'gerotek_parallel_corrugations']\n"
+        "'road.surface.features.*.spacing_m' = [1.5]\n'road.surface.roughness.band_cpm.1' = [8]\n"
+    )
+    runs = {r["road"]: r for r in read_sweep(spec).runs}
+    assert runs["gerotek_fatigue"]["road.surface.features.*.spacing_m"] is None
+    assert runs["gerotek_parallel_corrugations"]["road.surface.features.*.spacing_m"] == 1.5
+    from unsprung.study.sweep.spec import road_variant
+
+    fatigue = road_variant(runs["gerotek_fatigue"]).spec().roughness
+    assert (fatigue.A_m3, fatigue.n) == (pytest.approx(2 * 3.42e-5), pytest.approx(2.65))
+    assert tuple(fatigue.band_cpm) == (0.1, 8.0)
+    corrugations = road_variant(runs["gerotek_parallel_corrugations"]).spec()
+    assert corrugations.features[0]["spacing_m"] == 1.5
+    assert corrugations.roughness.A_m3 == pytest.approx(2 * 2.2e-6)
 
 
 def test_a_table_is_not_overwritten_without_resume(tmp_path, capsys):

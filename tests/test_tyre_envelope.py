@@ -21,9 +21,9 @@ P_LS, Q_RA1, Q_RA2 = 0.8335, 0.671, 0.733  # ELLIPS_SHIFT, contact length coeffi
 HALF_WIDTH_ROWS = 5  # a 0.2 m tyre on a 2 cm grid: 11 rows
 
 
-def _rise(u):
+def _rise(u, a_e=A_E):
     """The cam's contour above its lowest point (superellipse), m; inf beyond a_e."""
-    r = np.abs(u) / A_E
+    r = np.abs(u) / a_e
     return np.where(r <= 1, B_E - B_E * np.clip(1 - r**C_E, 0, None) ** (1 / C_E), np.inf)
 
 
@@ -121,14 +121,14 @@ def test_a_cleat_is_swallowed_as_the_tandem_gives():
     assert felt[-1] - felt[0] == pytest.approx(w_c + 2 * d_h + 2 * h, abs=2 * DX)
 
 
-def _brute_force_cam(road, j0, i0):
+def _brute_force_cam(road, j0, i0, a_e=A_E):
     """The single cam's lowest point at grid node (j0, i0), written out: per row within the
     tyre's width the highest reach of the contour over the road (every node within the
     cam's half-length, its drop below the cam's bottom subtracted), then the rows' mean."""
-    nb = int(np.floor(A_E / DX))
+    nb = int(np.floor(a_e / DX))
     offsets = np.arange(-nb, nb + 1)
     inside = (j0 + offsets >= 0) & (j0 + offsets < road.x.size)
-    rise = _rise(offsets[inside] * DX)
+    rise = _rise(offsets[inside] * DX, a_e)
     rows = []
     for i in range(i0 - HALF_WIDTH_ROWS, i0 + HALF_WIDTH_ROWS + 1):
         ii = min(max(i, 0), road.y.size - 1)
@@ -146,20 +146,26 @@ def test_the_surface_is_the_brute_force_model_at_grid_nodes():
         assert surface[i, j] == pytest.approx(_brute_force_cam(road, j, i), abs=1e-9)
 
 
-def test_wheel_centres_ride_the_tandem_over_a_pothole():
+@pytest.mark.parametrize("scale", [1.0, 2.0])
+def test_wheel_centres_ride_the_tandem_over_a_pothole(scale):
     """The car at 10 km/h over the pothole across both tracks: each loaded wheel's centre
     against the brute-force tandem at its position and its recorded deflection (bilinear
     between grid nodes), within 0.3 mm RMS — the contact's own penetration under load
-    (≤ 0.1 mm) and the bilinear interpolation of a surface with 2 cm nodes."""
+    (≤ 0.1 mm) and the bilinear interpolation of a surface with 2 cm nodes. With the
+    enveloping length doubled (``envelope_scale``), the cam is twice as long and the tandem
+    base twice as wide, both written out here."""
     road = load_road("gerotek_potholes").window(36.0, 10.0)
-    (run,) = simulate_batch(road, 10.0, ["passive"], config=SimConfig(settle_s=1.0))
+    cfg = SimConfig(settle_s=1.0, envelope_scale=scale)
+    (run,) = simulate_batch(road, 10.0, ["passive"], config=cfg)
     tr, info = run.trace, run.info
 
     def bilinear(x, y):
         fx, fy = (x - road.x[0]) / DX, (y - road.y[0]) / DX
         j, i = int(fx), int(fy)
         tx, ty = fx - j, fy - i
-        n = [[_brute_force_cam(road, jj, ii) for jj in (j, j + 1)] for ii in (i, i + 1)]
+        n = [
+            [_brute_force_cam(road, jj, ii, scale * A_E) for jj in (j, j + 1)] for ii in (i, i + 1)
+        ]
         return (1 - ty) * ((1 - tx) * n[0][0] + tx * n[0][1]) + ty * (
             (1 - tx) * n[1][0] + tx * n[1][1]
         )
@@ -171,7 +177,7 @@ def test_wheel_centres_ride_the_tandem_over_a_pothole():
                 continue
             x = tr.wheel_x[k, c]
             y = tr.wheel_y[k, c]
-            h = _half_base(tr.deflection[k, c])
+            h = scale * _half_base(tr.deflection[k, c])
             ref = 0.5 * (bilinear(x - h, y) + bilinear(x + h, y)) + R
             errors.append(tr.wheel_z[k, c] - ref)
     errors = np.array(errors)

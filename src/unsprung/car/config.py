@@ -48,6 +48,9 @@ class SimConfig:
     liftoff_fraction: float = 0.02
     check_every: int = 100
     tyre: str = "enveloping"  # the wheel-centre surface: unsprung.car.tyre.SHAPES
+    # factor on the enveloping tyre's length: its cam's semi-axis along the road and its
+    # tandem base (unsprung.car.tyre); 1 is Schmeitz's fit for the documented tyre
+    envelope_scale: float = 1.0
     # the constraint solver: "model" as models/iwm_car.xml sets it, or "strict", a reference
     # converged far tighter (SOLVERS; scripts/solver_check.py compares the two)
     solver: str = "model"
@@ -154,6 +157,7 @@ _CONFIG_BOUNDS = (
     ("liftoff_fraction", 0.0, 1.0),
     ("check_every", 1, 100_000),
     ("actuator_lag_s", 0.0, 0.5),
+    ("envelope_scale", 0.25, 4.0),
     ("sensor_seed", 0, 2**31 - 1),
 )
 

@@ -103,8 +103,11 @@ def check_road_fits(road, info: CarInfo) -> None:
 GRID_VERSION = "grid-2"
 
 
-def surface_grid(road, wheel_radius: float, tyre: str = "enveloping") -> SurfaceGrid:
-    """The wheel-centre surface of ``road`` for ``tyre`` (:mod:`unsprung.car.tyre`) as a grid.
+def surface_grid(
+    road, wheel_radius: float, tyre: str = "enveloping", envelope_scale: float = 1.0
+) -> SurfaceGrid:
+    """The wheel-centre surface of ``road`` for ``tyre`` (:mod:`unsprung.car.tyre`, its cam
+    ``envelope_scale`` times Schmeitz's length) as a grid.
 
     Built once per road, tyre and radius, kept on the road; for a road the cache knows
     (``road.key``) its coefficients are stored in the road cache and memory-mapped, so the
@@ -113,7 +116,7 @@ def surface_grid(road, wheel_radius: float, tyre: str = "enveloping") -> Surface
     from unsprung.road import cache
 
     kept = road.__dict__.setdefault("_surface_grids", {})
-    grid = kept.get((wheel_radius, tyre))
+    grid = kept.get((wheel_radius, tyre, envelope_scale))
     if grid is not None:
         return grid
     shape = ((road.x.size - 1) * (road.y.size - 1), 4)
@@ -122,18 +125,19 @@ def surface_grid(road, wheel_radius: float, tyre: str = "enveloping") -> Surface
         key = cache.digest(
             "surface-grid", GRID_VERSION, road.key, f"{wheel_radius:.12g}", tyre,
             f"{TYRE_WIDTH_M:.12g}", *(f"{v:.12g}" for v in (CAM_LENGTH, CAM_HEIGHT, CAM_ORDER)),
+            *([f"envelope {envelope_scale:.12g}"] if envelope_scale != 1.0 else []),
         )  # fmt: skip
         coef = cache.load_mapped(key, shape, np.float32)
         if coef is not None:
             grid = SurfaceGrid.from_coef(road.x, road.y, coef, wheel_radius)
     if grid is None:
-        h = wheel_centre_surface(road, wheel_radius, tyre)
+        h = wheel_centre_surface(road, wheel_radius, tyre, envelope_scale)
         grid = SurfaceGrid(road.x, road.y, h, offset=wheel_radius)
         if key and cache.store_mapped(key, grid.coef):
             mapped = cache.load_mapped(key, shape, np.float32)
             if mapped is not None:  # the mapped copy, so this process shares it too
                 grid = SurfaceGrid.from_coef(road.x, road.y, mapped, wheel_radius)
-    kept[(wheel_radius, tyre)] = grid
+    kept[(wheel_radius, tyre, envelope_scale)] = grid
     return grid
 
 
@@ -257,7 +261,8 @@ class FullCarPlant:
         info = self.info
         distinct = list({id(r): r for r in self.roads}.values())
         index = {id(r): i for i, r in enumerate(distinct)}
-        grids = [surface_grid(r, info.wheel_radius, self.cfg.tyre) for r in distinct]
+        scale = self.cfg.envelope_scale
+        grids = [surface_grid(r, info.wheel_radius, self.cfg.tyre, scale) for r in distinct]
         self._grid = MultiSurfaceGrid(grids, [index[id(r)] for r in self.roads])
         self.mocap_pos = self.batch.bind("mocap_pos")
         self.mocap_quat = self.batch.bind("mocap_quat")
@@ -276,7 +281,8 @@ class FullCarPlant:
             sensors.adr["wheel_pos"], sensors.adr["hub_vel"], sensors.q_tyre,
             np.asarray(self._hang_q, dtype=float), float(self.cfg.timestep),
             float(info.probe_radius), MIN_SECANT_M, self._tandem, float(info.wheel_radius),
-            CAM_SHIFT, Q_RA1, Q_RA2, sensors.v_tyre, sensors.adr["tyre_pos"],
+            CAM_SHIFT * self.cfg.envelope_scale, Q_RA1, Q_RA2, sensors.v_tyre,
+            sensors.adr["tyre_pos"],
         )  # fmt: skip
         patch = [self.model.body(f"{c}_patch").mocapid[0] for c in CORNERS]
         if patch != [0, 1, 2, 3]:
@@ -528,9 +534,10 @@ class FullCarPlant:
         (:class:`unsprung.car.road_view.PlantRoadView`)."""
         from unsprung.car.road_view import PlantRoadView
 
-        radius, tyre = self.info.wheel_radius, self.cfg.tyre
+        radius, tyre, scale = self.info.wheel_radius, self.cfg.tyre, self.cfg.envelope_scale
         cars = range(*rows.indices(self.n_sim))
-        return PlantRoadView(self, rows, [surface_grid(self.roads[i], radius, tyre) for i in cars])
+        grids = [surface_grid(self.roads[i], radius, tyre, scale) for i in cars]
+        return PlantRoadView(self, rows, grids)
 
     def run_label(self, i: int) -> str:
         """Simulation ``i`` in words: its road, speed and controller."""

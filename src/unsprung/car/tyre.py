@@ -59,9 +59,13 @@ TYRES = ("enveloping", "rigid")
 SHAPES = (*TYRES, "sphere")
 
 
-def cam_axes(radius: float) -> tuple[float, float, float]:
-    """The elliptical cam's ``(a_e, b_e, c_e)`` for a tyre of ``radius`` m: m, m, -."""
-    return CAM_LENGTH * radius, CAM_HEIGHT * radius, CAM_ORDER
+def cam_axes(radius: float, envelope_scale: float = 1.0) -> tuple[float, float, float]:
+    """The elliptical cam's ``(a_e, b_e, c_e)`` for a tyre of ``radius`` m: m, m, -.
+
+    ``envelope_scale`` stretches the cam along the road (a tyre that envelops over a longer
+    length than Schmeitz's fit: a calibration's unknown), its height kept.
+    """
+    return CAM_LENGTH * radius * envelope_scale, CAM_HEIGHT * radius, CAM_ORDER
 
 
 def contact_half_length(deflection, radius: float):
@@ -76,16 +80,19 @@ def tandem_half_base(deflection, radius: float):
     return CAM_SHIFT * contact_half_length(deflection, radius)
 
 
-def wheel_centre_surface(road, radius: float, tyre: str = "enveloping") -> np.ndarray:
+def wheel_centre_surface(
+    road, radius: float, tyre: str = "enveloping", envelope_scale: float = 1.0
+) -> np.ndarray:
     """Height of the wheel centre over each grid point of ``road``, m, shape (ny, nx).
 
-    For the enveloping tyre, over a single cam (the tandem is taken where the surface is
-    read, at the base the tyre's deflection gives: :func:`tandem_half_base`).
+    For the enveloping tyre, over a single cam of :func:`cam_axes` (the tandem is taken
+    where the surface is read, at the base the tyre's deflection gives:
+    :func:`tandem_half_base`, times the same ``envelope_scale``).
     """
     if tyre == "rigid":
         return road.envelope(radius, TYRE_WIDTH_M, shape="disc") + radius
     if tyre == "enveloping":
-        return road.cam_envelope(*cam_axes(radius), TYRE_WIDTH_M) + radius
+        return road.cam_envelope(*cam_axes(radius, envelope_scale), TYRE_WIDTH_M) + radius
     if tyre == "sphere":
         return road.envelope(radius) + radius
     raise ValueError(f"tyre must be one of {', '.join(SHAPES)}, got {tyre!r}")

@@ -46,8 +46,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--calibration",
         choices=("thesis",),
-        help="thesis: the roads' and car's unknowns set as the thesis-gap study chose them from"
-        " passive runs only (docs/study-thesis-gap.md)",
+        help="thesis: the roads' and car's unknowns set as the joint calibration fitted them"
+        " to the thesis's passive rows (docs/study-calibration.md)",
     )
     add_output_options(p)
     add_jobs_option(p)

@@ -10,6 +10,11 @@ PSD conventions (``psd_convention``): the road files read Table 2.3 as a one-sid
 m³ per cycle/m (``one-sided-cpm``, the default). ``two-sided-cpm`` reads the printed A as a
 two-sided PSD, so the one-sided coefficient is 2·A. ``one-sided-radpm`` reads it per rad/m,
 G_Ω(Ω) = A·Ω^-n; since G_φ(φ) = 2π·G_Ω(2πφ), the coefficient per cycle/m is A·(2π)^(1-n).
+
+A calibration can also scale the random layer's A (``a_scale``) and tilt its slope
+(``n_offset``: n + Δn): G(φ) = a_scale·A·φ^-(n + Δn), so the tilt pivots at 1 cycle/m,
+where Table 2.3's A is the PSD itself (a wavelength the wheels see at 1.2–17 Hz between 10
+and 60 km/h).
 """
 
 from __future__ import annotations
@@ -51,8 +56,13 @@ class RoadVariant:
         How Table 2.3's A is read: one of :data:`PSD_CONVENTIONS`.
     overrides : tuple of (str, value)
         Dotted TOML paths and their values, e.g. ``("surface.roughness.band_cpm", [0.05,
-        20])`` or ``("surface.features.*.spacing_m", 1.5)``; ``*`` is every list entry that
-        has the key, an integer an entry by position.
+        20])``, ``("surface.roughness.band_cpm.1", 10.0)`` (one entry of a list) or
+        ``("surface.features.*.spacing_m", 1.5)``; ``*`` is every list entry that has the
+        key, an integer an entry by position.
+    a_scale : float
+        Factor on the random layer's A after ``psd_convention``, in (0, 100], -.
+    n_offset : float
+        Added to the random layer's slope n, in [-2, 2], -.
     """
 
     road: str
@@ -60,6 +70,8 @@ class RoadVariant:
     scale: float = 1.0
     psd_convention: str = "one-sided-cpm"
     overrides: tuple = ()
+    a_scale: float = 1.0
+    n_offset: float = 0.0
 
     def is_plain(self) -> bool:
         return (
@@ -67,7 +79,12 @@ class RoadVariant:
             and self.scale == 1.0
             and self.psd_convention == "one-sided-cpm"
             and not self.overrides
+            and not self._tilted()
         )
+
+    def _tilted(self) -> bool:
+        """Is the random layer's PSD scaled or tilted?"""
+        return self.a_scale != 1.0 or self.n_offset != 0.0
 
     def spec(self) -> RoadSpec:
         """The validated spec with every change applied (no grid is built).
@@ -86,9 +103,11 @@ class RoadVariant:
                 f"road {self.road}: psd_convention must be one of {', '.join(PSD_CONVENTIONS)},"
                 f" got {self.psd_convention!r}"
             )
+        check_tilt(self.road, self.a_scale, self.n_offset)
         path = resolve_road(self.road)
         if path.suffix.lower() == ".crg":
-            if self.seed is not None or self.overrides or self.psd_convention != "one-sided-cpm":
+            changed = self.seed is not None or self.overrides or self._tilted()
+            if changed or self.psd_convention != "one-sided-cpm":
                 raise InputError(
                     f"{path}: a CRG road has no random layer or TOML fields to change"
                     " (only its scale)"
@@ -108,13 +127,14 @@ class RoadVariant:
                 raise InputError(f"{path}: seed: the road has no random layer to seed")
             data["seed"] = self.seed
         factor = PSD_CONVENTIONS[self.psd_convention]
-        if self.psd_convention != "one-sided-cpm":
+        changes = [f"psd_convention {self.psd_convention}"] * (
+            self.psd_convention != "one-sided-cpm"
+        ) + ["a_scale or n_offset"] * self._tilted()
+        if changes:
             if not isinstance(rough, dict) or "A_m3" not in rough or "n" not in rough:
-                raise InputError(
-                    f"{path}: psd_convention {self.psd_convention}: needs surface.roughness"
-                    " with A_m3 and n"
-                )
-            rough["A_m3"] = rough["A_m3"] * factor(rough["n"])
+                raise InputError(f"{path}: {changes[0]}: needs surface.roughness with A_m3 and n")
+            rough["A_m3"] = rough["A_m3"] * factor(rough["n"]) * self.a_scale
+            rough["n"] = rough["n"] + self.n_offset
         return data
 
     def load(self, *, use_cache: bool = True) -> Road:
@@ -179,8 +199,21 @@ def scaled(road: Road, factor: float) -> Road:
     )
 
 
+def check_tilt(road: str, a_scale, n_offset) -> None:
+    """``a_scale`` in (0, 100] and ``n_offset`` in [-2, 2], finite numbers."""
+    for name, value, ok in (
+        ("a_scale", a_scale, lambda v: 0.0 < v <= 100.0),
+        ("n_offset", n_offset, lambda v: -2.0 <= v <= 2.0),
+    ):
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if not (number and math.isfinite(value) and ok(value)):
+            bound = "(0, 100]" if name == "a_scale" else "[-2, 2]"
+            raise InputError(f"road {road}: {name} must be in {bound}, got {value!r}")
+
+
 def _set_path(data: dict, key: str, value, path: Path) -> None:
-    """Set ``data[a][b]…`` from the dotted ``key``; lists take an index or ``*``."""
+    """Set ``data[a][b]…`` from the dotted ``key``; lists take an index or ``*`` (the last
+    part too: ``band_cpm.1`` is the list's second entry)."""
     parts = key.split(".")
     targets = [data]
     for depth, part in enumerate(parts[:-1]):
@@ -197,6 +230,11 @@ def _set_path(data: dict, key: str, value, path: Path) -> None:
     last = parts[-1]
     hit = False
     for t in targets:
+        if isinstance(t, list) and last.isdigit():
+            (entry,) = _list_items(t, last, key, path)  # the entry must be there
+            t[int(last)] = replace_value(entry, value)
+            hit = True
+            continue
         if isinstance(t, list):
             raise InputError(f"{path}: {key}: names an entry of a list, not a field")
         if isinstance(t, dict):

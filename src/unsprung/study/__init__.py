@@ -7,6 +7,8 @@ Base modules, which the packages and studies below import:
   the largest differences between two studies' rows;
 - :mod:`~unsprung.study.ensemble`: seed ensembles, ratios to passive with 95 % intervals;
 - :mod:`~unsprung.study.calibration`: named calibrations of the roads' and car's unknowns;
+- :mod:`~unsprung.study.joint_fit`: fitting unknowns together to a reference from
+  Latin-hypercube samples (the joint calibration's surrogates, fit, profiles);
 - :mod:`~unsprung.study.provenance`: the software versions a result was made with;
 - :mod:`~unsprung.study.progress`: progress of long work (a bar, or plain lines).
 

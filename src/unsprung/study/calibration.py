@@ -1,7 +1,7 @@
 """Named calibrations of the comparison: the roads' and car's unknowns set as a study chose.
 
-``thesis`` is the setting the thesis-gap study (docs/study-thesis-gap.md) chose from passive
-runs only; ``scripts/study_pages.py thesis-gap`` writes it to
+``thesis`` is the setting the joint calibration (docs/study-calibration.md) chose from
+passive runs only; ``scripts/calibration_study.py`` writes it to
 ``unsprung/data/thesis_calibration.json``.
 """
 
@@ -19,9 +19,11 @@ CALIBRATIONS = ("thesis",)
 def calibration(name: str | None) -> dict:
     """The road and car changes of a calibration (empty for None).
 
-    ``thesis`` is the setting chosen by the thesis-gap study from passive runs only
-    (docs/study-thesis-gap.md): ``psd_convention``, ``road`` (TOML overrides, each applied to
-    the roads that have the field), ``vehicle`` (parameters) and ``tyre``.
+    ``thesis`` is the setting chosen by the joint calibration from passive runs only
+    (docs/study-calibration.md): ``psd_convention``, ``psd_a_scale`` and ``psd_n_offset``
+    (the random layers' A and slope, :class:`unsprung.road.variant.RoadVariant`), ``road``
+    (TOML overrides, each applied to the roads that have the field), ``vehicle``
+    (parameters), ``tyre`` and ``envelope_scale`` (:class:`unsprung.car.config.SimConfig`).
     """
     if name is None:
         return {}

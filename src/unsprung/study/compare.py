@@ -193,6 +193,8 @@ def road_runs(settings: CompareSettings) -> list[RoadRun]:
             changes["overrides"] = applicable(str(name), tuple(cal.get("road", {}).items()))
             if random:
                 changes["psd_convention"] = cal.get("psd_convention", "one-sided-cpm")
+                changes["a_scale"] = float(cal.get("psd_a_scale", 1.0))
+                changes["n_offset"] = float(cal.get("psd_n_offset", 0.0))
         for k in range(n):
             seed = spec.seed + k if random else None
             chosen = seed if settings.seeds and random else None
@@ -334,7 +336,8 @@ def run_compare(settings: CompareSettings, progress: TextIO | None = None) -> Co
 
     cal = facts.calibration
     vehicle = (settings.vehicle, cal.get("vehicle") or None)
-    config = replace(settings.config, tyre=cal["tyre"]) if "tyre" in cal else settings.config
+    tyre = {k: cal[k] for k in ("tyre", "envelope_scale") if k in cal}
+    config = replace(settings.config, **tyre) if tyre else settings.config
     args = (settings.controllers, vehicle, config, runs_dir)
     try:
         if jobs == 1:

@@ -57,6 +57,7 @@ def run_batch(
         cfg = SimConfig(
             tyre=first["tyre"], nthread=nthread, sensing=first.get("sensing", "ideal"),
             actuator_lag_s=first.get("actuator_lag_s", 0.0),
+            envelope_scale=first.get("envelope_scale", 1.0),
         ).at_timestep(first["timestep"])  # fmt: skip
         cfg = replace(cfg, control_rate_hz=first.get("control_rate_hz"))
         roads = _roads(runs, spec_path, errors)

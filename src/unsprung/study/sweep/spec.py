@@ -37,6 +37,7 @@ and a speed.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import itertools
 import json
@@ -63,12 +64,18 @@ FIELDS = {
     "seed": None,  # the road file's seed
     "road_scale": 1.0,
     "psd_convention": "one-sided-cpm",
+    "psd_a_scale": 1.0,  # factor on the random layer's A (unsprung.road.variant)
+    "psd_n_offset": 0.0,  # added to the random layer's slope n, pivoting at 1 cycle/m
+    "envelope_scale": 1.0,  # factor on the enveloping tyre's cam length and tandem base
     "c_a": None,  # the controllers' default, 800 N·s/m (Table 3.2)
 }
 #: Laws without an active gain c_a.
 NO_C_A = frozenset({"passive", "lqr", "h2"})
 #: Fields that set the model and the SimConfig: every car of a task shares them.
-MODEL_FIELDS = ("vehicle", "tyre", "timestep", "sensing", "actuator_lag_s", "control_rate_hz")
+MODEL_FIELDS = (
+    "vehicle", "tyre", "timestep", "sensing", "actuator_lag_s", "control_rate_hz",
+    "envelope_scale",
+)  # fmt: skip
 DEFAULT_BATCH_SIZE = 20
 MAX_RUNS = 100_000
 
@@ -253,13 +260,20 @@ def _expand(base: dict, grids: list[dict], sampled, path: Path) -> list[dict]:
 
 
 def _applicable(run: dict) -> dict:
-    """The run without controller parameters its controller does not have."""
+    """The run without controller parameters its controller does not have, nor road
+    fields its road file does not have (a corrugation spacing on the fatigue road)."""
     from unsprung.control.registry import LAWS
 
     law = LAWS.get(run["controller"])
     if law is None:
         return run  # reported by _check_runs
     out = dict(run)
+    given = tuple((k[5:], v) for k, v in run.items() if k.startswith("road.") and v is not None)
+    if given and isinstance(run["road"], str):
+        kept = _road_fields(run["road"], tuple(k for k, _ in given))
+        for key, _ in given:
+            if key not in kept:
+                out[f"road.{key}"] = None
     if run["controller"] in NO_C_A:
         out["c_a"] = None
     for key in run:
@@ -268,13 +282,29 @@ def _applicable(run: dict) -> dict:
     return out
 
 
+@functools.lru_cache(maxsize=256)
+def _road_fields(road: str, keys: tuple[str, ...]) -> frozenset[str]:
+    """Which of the dotted ``keys`` the road file has (all of them where the road cannot be
+    read: :func:`_check_runs` names that error)."""
+    from unsprung.road.variant import applicable
+
+    try:
+        return frozenset(k for k, _ in applicable(road, tuple((k, 0.0) for k in keys)))
+    except InputError:
+        return frozenset(keys)
+
+
 def _check_params(base: dict, grids: list[dict], ranges: dict, runs: list[dict], path) -> None:
-    """A ``param.NAME`` (or ``c_a``) that no controller of the sweep has is a typo, not a
-    parameter to drop silently."""
+    """A ``param.NAME`` (or ``c_a``) that no controller of the sweep has, or a ``road.*``
+    field that no road of the sweep has, is a typo, not a field to drop silently."""
     from unsprung.control.registry import LAWS
 
     names = {r["controller"] for r in runs}
     given = {k for k in (*base, *(k for g in grids for k in g), *ranges)}
+    for key in sorted(k for k in given if k.startswith("road.")):
+        if all(r.get(key) is None for r in runs):
+            roads = ", ".join(sorted({str(r["road"]) for r in runs}))
+            raise InputError(f"{path}: {key}: no road of the sweep ({roads}) has the field")
     for key in sorted(k for k in given if k.startswith("param.")):
         if not any(key[6:] in LAWS[c].params for c in names if c in LAWS):
             raise InputError(
@@ -301,6 +331,7 @@ def _check_runs(runs: list[dict], path: Path, origins: dict[str, str] | None = N
     from unsprung.car.tyre import TYRES
     from unsprung.car.vehicle import car_spec
     from unsprung.control.registry import get_law
+    from unsprung.road.variant import check_tilt
 
     origins = origins or {}
 
@@ -320,7 +351,8 @@ def _check_runs(runs: list[dict], path: Path, origins: dict[str, str] | None = N
 
     for run in runs:
         for field in ("controller", "speed_kmh", "tyre", "timestep", "sensing",
-                      "actuator_lag_s", "control_rate_hz", "c_a"):  # fmt: skip
+                      "actuator_lag_s", "control_rate_hz", "c_a", "envelope_scale",
+                      "psd_a_scale", "psd_n_offset"):  # fmt: skip
             value = run[field]
             if not first(field, value):
                 continue
@@ -339,6 +371,12 @@ def _check_runs(runs: list[dict], path: Path, origins: dict[str, str] | None = N
                     SimConfig(sensing=value)
                 elif field == "actuator_lag_s":
                     SimConfig(actuator_lag_s=value)
+                elif field == "envelope_scale":
+                    SimConfig(envelope_scale=value)
+                elif field == "psd_a_scale":
+                    check_tilt(str(run["road"]), value, 0.0)
+                elif field == "psd_n_offset":
+                    check_tilt(str(run["road"]), 1.0, value)
                 elif field == "control_rate_hz" and value is not None:
                     SimConfig(timestep=run["timestep"], control_rate_hz=value)
                 elif field == "c_a" and value is not None:
@@ -403,7 +441,10 @@ def road_variant(run: dict, spec_path: Path | None = None):
     seed = run["seed"]
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         raise InputError(f"{spec_path}: seed must be a whole number ≥ 0, got {seed!r}")
-    return RoadVariant(road, seed, float(run["road_scale"]), run["psd_convention"], overrides)
+    return RoadVariant(
+        road, seed, float(run["road_scale"]), run["psd_convention"], overrides,
+        float(run["psd_a_scale"]), float(run["psd_n_offset"]),
+    )  # fmt: skip
 
 
 def controller_params(run: dict) -> tuple[str, dict]:
@@ -448,6 +489,7 @@ def plan_batches(runs: list[dict], batch_size: int, road_length_m=None) -> list[
 
 
 def _road_key(run: dict) -> list:
-    return [run["road"], run["seed"], run["road_scale"], run["psd_convention"]] + sorted(
+    fields = ("road", "seed", "road_scale", "psd_convention", "psd_a_scale", "psd_n_offset")
+    return [run[f] for f in fields] + sorted(
         (k, repr(v)) for k, v in run.items() if k.startswith("road.")
     )
