@@ -2,9 +2,10 @@
 
     unsprung sweep studies/calibration.toml --out results/sweep_calibration
     python scripts/calibration_study.py results/sweep_calibration --write
+    unsprung compare --calibration joint --seeds 8 --no-rrd --out results/compare_joint8
     unsprung compare --calibration thesis --seeds 8 --no-rrd --out results/compare_thesis8
     python scripts/calibration_study.py results/sweep_calibration \
-        --calibrated results/compare_thesis8 --write
+        --calibrated results/compare_joint8 results/compare_thesis8 --write
 
 Reads the sweep's passive runs (a Latin hypercube over the unknowns × 8 scenarios × 4 road
 seeds), takes each scenario's KPI as y = ln(ours / thesis nominal, Tables 6.1–6.8) and fits
@@ -12,8 +13,9 @@ every unknown together (:mod:`unsprung.study.joint_fit`): on all 8 scenarios, on
 alone (the fit's spread), on the 10 km/h scenarios to predict the 60 km/h ones and the
 reverse (held-out E), and along each unknown (E per unknown: which ones the data fix).
 ``--write`` puts the tables into docs/study-calibration.md and the fit on all scenarios
-into src/unsprung/data/thesis_calibration.json (what ``--calibration thesis`` applies);
-``--calibrated`` adds the comparison run under it: its passive E and the findings.
+into src/unsprung/data/joint_calibration.json (what ``--calibration joint`` applies);
+``--calibrated`` adds comparisons run under a calibration (``joint``, or ``thesis``: the
+one-at-a-time setting, to compare): their passive E and the findings.
 """
 
 from __future__ import annotations
@@ -37,7 +39,8 @@ from unsprung.tables import markdown_table
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "studies" / "calibration.toml"
 PAGE = ROOT / "docs" / "study-calibration.md"
-CALIBRATION = ROOT / "src" / "unsprung" / "data" / "thesis_calibration.json"
+CALIBRATION = ROOT / "src" / "unsprung" / "data" / "joint_calibration.json"
+ONE_AT_A_TIME = ROOT / "src" / "unsprung" / "data" / "thesis_calibration.json"
 KPIS = ("a_peak", "vdv_v", "vdv_ms", "sigma_fz")
 LABEL = {"a_peak": "a_peak", "vdv_v": "VDV_v", "vdv_ms": "VDV_ms", "sigma_fz": "σ_Fz"}
 #: The unknowns: the name on the page, the unit, and whether it acts as a factor (log scale).
@@ -122,7 +125,7 @@ def _fmt(x: float) -> str:
 
 
 def calibration_json(st: Study) -> dict:
-    """The fit on all scenarios as ``compare --calibration thesis`` applies it (4 digits)."""
+    """The fit on all scenarios as ``compare --calibration joint`` applies it (4 digits)."""
     v = {
         unk.name: float(f"{_value(unk, u):.4g}")
         for unk, u in zip(st.data.unknowns, st.fit.u, strict=True)
@@ -204,46 +207,63 @@ def _confused_lines(st: Study) -> list[str]:
     return out
 
 
+def _name(results: Path) -> str:
+    """Which named calibration the comparison in ``results`` ran under."""
+    ran = json.loads((results / "results.json").read_text())["settings"]["calibration"]
+    for name, path in (("joint", CALIBRATION), ("thesis", ONE_AT_A_TIME)):
+        if ran == json.loads(path.read_text()):
+            return name
+    raise InputError(f"{results}: its calibration is neither of {CALIBRATION.name}, "
+                     f"{ONE_AT_A_TIME.name} as they are now")  # fmt: skip
+
+
 def calibrated_lines(results: Path) -> list[str]:
     """The comparison under the calibration: its passive E, KPI means and findings."""
     import csv
 
-    rows = [r for r in csv.DictReader((results / "kpis.csv").open())
-            if r["controller"] == "passive"]  # fmt: skip
+    every = list(csv.DictReader((results / "kpis.csv").open()))
+    rows = [r for r in every if r["controller"] == "passive" and r["status"] == "ok"]
+    failed = [r for r in every if r["status"] != "ok"]
+    where = sorted({(r["road"].removeprefix("gerotek_"), r["speed_kmh"]) for r in failed})
     acc: dict = {}
     for r in rows:
         scen = (r["road"], int(round(float(r["speed_kmh"]))))
         thesis = _thesis(*scen)
         for k in KPIS:
             acc.setdefault((scen, k), []).append(float(r[k]) / thesis[k])
+    roads = {scen[0] for scen, _ in acc}
     logs = {key: math.log(float(np.mean(v))) for key, v in acc.items()}
     e_all = float(np.mean(np.abs(list(logs.values()))))
     means = {k: math.exp(np.mean([v for (s, kk), v in logs.items() if kk == k])) for k in KPIS}
-    seeds = len({r["seed"] for r in rows})
+    seeds = max(len({r["seed"] for r in every if r["road"] == road}) for road in roads)
     findings = json.loads((results / "results.json").read_text())["findings"]
-    counts = []
-    for law in ("sh", "uns", "stft", "frs"):
-        mine = [f for f in findings if f["controller"] == law]
-        decided = [f for f in mine if f["verdict"] != "undecided"]
-        rep = sum(f["verdict"] == "reproduced" for f in decided)
-        counts.append(f"{law.upper()} {rep} of {len(decided)}")
-    three = [f for f in findings if f["controller"] in ("sh", "uns", "stft")
-             and f["verdict"] != "undecided"]  # fmt: skip
-    rep3 = sum(f["verdict"] == "reproduced" for f in three)
+    counts = "; ".join(f"{law.upper()} {_reproduced(findings, (law,))}"
+                       for law in ("sh", "uns", "stft", "frs"))  # fmt: skip
+    three = ("sh", "uns", "stft")
+    sound = [f for f in findings if not f["doubtful"]]
     return [
-        f"Measured by running it (`unsprung compare --calibration thesis --seeds {seeds}`,"
-        f" {results.name}): passive **E = {e_all:.3f}**; geometric means ours/thesis "
+        f"`unsprung compare --calibration {_name(results)} --seeds {seeds}` ({results.name}):"
+        f" passive **E = {e_all:.3f}**; geometric means ours/thesis "
         + ", ".join(f"{LABEL[k]} {v:.2f}" for k, v in means.items())
-        + ".",
+        + f". {len(failed)} of {len(every)} runs failed"
+        + (f" ({', '.join(f'{r} {v} km/h' for r, v in where)})" if where else "")
+        + ": a passive scenario's E is over the seeds that ran.",
         "",
         "The controllers' findings under it (results.json's `findings`, reproduced of decided,"
         f" 95 % intervals over {seeds} road seeds; predictions the calibration was not fitted"
-        f" to): {'; '.join(counts)}. SH, UNS and STFT together: **{rep3} of {len(three)}"
-        f" ({100 * rep3 / max(len(three), 1):.0f} %)**.",
+        f" to): {counts}. SH, UNS and STFT together: **{_reproduced(findings, three)}**; on"
+        f" runs without a major doubt {_reproduced(sound, three)}.",
     ]
 
 
-def page_text(st: Study, calibrated: Path | None) -> str:
+def _reproduced(findings: list[dict], laws: tuple[str, ...]) -> str:
+    """ "R of D (P %)": the findings of ``laws`` reproduced, of those decided."""
+    decided = [f for f in findings if f["controller"] in laws and f["verdict"] != "undecided"]
+    rep = sum(f["verdict"] == "reproduced" for f in decided)
+    return f"{rep} of {len(decided)} ({100 * rep / max(len(decided), 1):.0f} %)"
+
+
+def page_text(st: Study, calibrated: list[Path]) -> str:
     d = st.data
     lines = [
         f"{d.runs} passive runs ({d.failed} failed): {d.u.shape[0]} samples × 8 scenarios ×"
@@ -252,7 +272,8 @@ def page_text(st: Study, calibrated: Path | None) -> str:
         "### The fit and E per unknown",
         "",
         "E at a level: the least E the surrogates reach with that unknown held there and the"
-        " others free.",
+        " others free; the levels are the range's ends, quarters and middle (u = -1 … 1, of ln x"
+        " for a factor), each cell the level's value, then E.",
         "",
         *_fit_table(st),
         "",
@@ -266,7 +287,9 @@ def page_text(st: Study, calibrated: Path | None) -> str:
         "",
     ]
     if calibrated:
-        lines += ["### The calibration, run", "", *calibrated_lines(calibrated), ""]
+        lines += ["### The calibrations, run", ""]
+        for results in calibrated:
+            lines += [*calibrated_lines(results), ""]
     return "\n".join(lines)
 
 
@@ -274,8 +297,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep", type=Path, help="the sweep's output directory (runs.parquet)")
     ap.add_argument("--spec", type=Path, default=SPEC, help="the sweep's spec (its ranges)")
-    ap.add_argument("--calibrated", type=Path, metavar="DIR",
-                    help="a `compare --calibration thesis` output directory")  # fmt: skip
+    ap.add_argument("--calibrated", type=Path, metavar="DIR", nargs="+", default=[],
+                    help="`compare --calibration joint|thesis` output directories")  # fmt: skip
     ap.add_argument(
         "--write",
         action="store_true",
@@ -284,6 +307,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     try:
         data = arrange(sweep_rows(args.sweep), _ranges(args.spec))
+        for results in args.calibrated:
+            _name(results)
     except InputError as exc:
         raise SystemExit(f"calibration_study: error: {exc}") from None
     st = study(data)

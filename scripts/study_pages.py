@@ -5,9 +5,9 @@
     python scripts/study_pages.py iwm-penalty
 
 Each reads the table ``unsprung sweep studies/<name>.toml`` wrote and writes
-``docs/study-<name>.md`` and ``docs/figures/study-<name>*.png``. ``thesis-gap`` also writes
-the thesis-calibrated setting it chose to ``src/unsprung/data/thesis_calibration.json``
-(``unsprung compare --calibration thesis``).
+``docs/study-<name>.md`` and ``docs/figures/study-<name>*.png``. (The calibration
+``unsprung compare --calibration thesis`` applies is the joint fit of
+``scripts/calibration_study.py``, not these one-at-a-time rows.)
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from unsprung.fileio import write_bytes, write_json, write_text
+from unsprung.fileio import write_bytes, write_text
 from unsprung.study.ensemble import interval, paired_ratios
 from unsprung.study.report.style import png_bytes, pyplot
 from unsprung.study.thesis import COLUMNS, full_car_table
@@ -180,43 +180,7 @@ def _moves(cells: dict, baseline: dict) -> list[str]:
     return out
 
 
-def _calibrated(results: Path, baseline: dict) -> list[str]:
-    """The calibrated comparison's passive E and its findings line (``compare --calibration
-    thesis`` written to ``results``)."""
-    import csv
-
-    rows = [
-        r for r in csv.DictReader((results / "kpis.csv").open()) if r["controller"] == "passive"
-    ]
-    acc: dict = {}
-    for r in rows:
-        scen = (r["road"], int(round(float(r["speed_kmh"]))))
-        nominal = full_car_table(*scen)[1]["Nominal"]
-        for k in KPIS:
-            acc.setdefault(scen, {}).setdefault(k, []).append(
-                float(r[k]) / nominal[COLUMNS.index(k)]
-            )
-    cells = {s: {k: float(np.mean(v)) for k, v in d.items()} for s, d in acc.items()}
-    summary = (results / "summary.md").read_text().splitlines()
-    found = next((ln for ln in summary if ln.startswith("**Thesis findings**")), "")
-    found = found.split("): ", 1)[-1].split("; from physically")[0]
-    whole = next((ln for ln in summary if ln.startswith("**Thesis findings**")), "")
-    whole = whole.split("All findings together: ")[-1].rstrip(".")
-    means = _kpi_means(cells, baseline)
-    return [
-        f"Run under the calibration (`unsprung compare --calibration thesis`, {results.name}):"
-        f" passive E = {_error(cells, baseline):.3f}; geometric means ours/thesis "
-        + ", ".join(f"{LABEL[k]} {v:.2f}" for k, v in means.items())
-        + ".",
-        "",
-        "The controllers' findings under it, predictions the calibration was not fitted to"
-        f" (4 road seeds, 95 % intervals): from physically sound runs {found}; all"
-        f" findings together {whole}.",
-        "",
-    ]
-
-
-def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
+def thesis_gap(rows: list[dict]) -> None:
     cells = _gap_cells(rows)
     baseline = cells.pop(None)
     scenarios = sorted(baseline, key=lambda s: (list(SHORT).index(s[0]), s[1]))
@@ -260,7 +224,6 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
             "",
         ]
     calibration = {key: level for key, (level, _) in best.items()}
-    _write_calibration(calibration)
     _gap_figure(cells, baseline, scenarios)
     n_seeds = len({r["seed"] for r in rows})
     chosen = "; ".join(f"{UNKNOWNS[k][0]} {v}" for k, v in calibration.items()) or "our defaults"
@@ -285,16 +248,16 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
         "",
         markdown_table(head, table),
         "",
-        "## The thesis-calibrated setting",
+        "## One at a time, then together",
         "",
-        "Chosen from these passive rows only: for each unknown the level with the lowest E"
-        " (where it beats our default), combined. The controllers' findings under it"
-        " (`unsprung compare --calibration thesis`) are then predictions it was not fitted to."
-        f" Chosen: **{chosen}** (written to `src/unsprung/data/thesis_calibration.json`). The"
-        " unknowns were varied one at a time, so the combination's own E is measured by"
-        " running it, not assumed: see the comparison under the calibration.",
+        "The best level of each unknown here, combined, is"
+        f" **{chosen}**: `unsprung compare --calibration thesis`"
+        " (`src/unsprung/data/thesis_calibration.json`). Varied one at a time, the unknowns"
+        " cannot show how they act together, nor which of them the data cannot tell apart:"
+        " the joint calibration ([study-calibration.md](study-calibration.md),"
+        " `--calibration joint`) varies these unknowns and more together, checks its fit on"
+        " held-out speeds and runs both settings with 8 road seeds.",
         "",
-        *(_calibrated(calibrated, baseline) if calibrated else []),
         "## What moves what",
         "",
         "The largest change each unknown makes to each KPI (geometric mean over the 8"
@@ -309,23 +272,7 @@ def thesis_gap(rows: list[dict], calibrated: Path | None = None) -> None:
         *per_kpi,
     ]
     write_text(DOCS / "study-thesis-gap.md", "\n".join(lines))
-    print(f"baseline E {base_err:.3f}; chosen {calibration}")
-
-
-def _write_calibration(levels: dict) -> None:
-    """The chosen levels as `compare --calibration thesis` applies them."""
-    road, vehicle, out = {}, {}, {"psd_convention": "one-sided-cpm", "tyre": "enveloping"}
-    for key, level in levels.items():
-        if key == "psd_convention" or key == "tyre":
-            out[key] = level
-        elif key == "road.surface.roughness.band_cpm":
-            road["surface.roughness.band_cpm"] = [float(level), 20.0]
-        elif key.startswith("road."):
-            road[key[5:]] = float(level)
-        else:
-            vehicle[key] = float(level)
-    out.update(road=road, vehicle=vehicle, source="docs/study-thesis-gap.md")
-    write_json(ROOT / "src" / "unsprung" / "data" / "thesis_calibration.json", out)
+    print(f"baseline E {base_err:.3f}; best one at a time {calibration}")
 
 
 def _gap_figure(cells, baseline, scenarios) -> None:
@@ -543,17 +490,12 @@ def main(argv: list[str]) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("study", choices=("thesis-gap", "gain-tradeoff", "iwm-penalty"))
     p.add_argument("--table", type=Path, help="runs.parquet (default results/sweep_<spec>/)")
-    p.add_argument(
-        "--calibrated",
-        type=Path,
-        help="thesis-gap: the output directory of `compare --calibration thesis`, to quote",
-    )
     args = p.parse_args(argv)
     stem = args.study.replace("-", "_")
     rows = load(args.table or ROOT / "results" / f"sweep_{stem}" / "runs.parquet")
     FIGURES.mkdir(parents=True, exist_ok=True)
     if args.study == "thesis-gap":
-        thesis_gap(rows, args.calibrated)
+        thesis_gap(rows)
     else:
         {"gain-tradeoff": gain_tradeoff, "iwm-penalty": iwm_penalty}[args.study](rows)
     print(f"wrote docs/study-{args.study}.md")

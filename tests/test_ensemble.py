@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+from pathlib import Path
 
 import pytest
 
@@ -157,3 +158,27 @@ def test_an_unknown_calibration_is_refused():
 
     with pytest.raises(InputError, match="unknown calibration 'best'"):
         calibration("best")
+
+
+@pytest.mark.parametrize("name", ["thesis", "joint"])
+def test_a_bundled_calibration_holds_only_what_compare_applies_and_every_value_is_valid(name):
+    from unsprung.car.config import SimConfig
+    from unsprung.car.vehicle import check_vehicle_params
+    from unsprung.road.variant import RoadVariant, applicable
+    from unsprung.study.calibration import calibration
+    from unsprung.study.thesis import DEFAULT_ROADS
+
+    cal = calibration(name)
+    known = {"psd_convention", "psd_a_scale", "psd_n_offset", "tyre", "envelope_scale", "road",
+             "vehicle", "source"}  # fmt: skip
+    assert set(cal) <= known, set(cal) - known  # a misspelt key would be ignored silently
+    assert (Path(__file__).resolve().parents[1] / cal["source"]).is_file()
+    check_vehicle_params(cal.get("vehicle", {}))
+    SimConfig(tyre=cal.get("tyre", "enveloping"), envelope_scale=cal.get("envelope_scale", 1.0))
+    for road in DEFAULT_ROADS:  # every road builds under it (spec only: no grid)
+        changes = applicable(road, tuple(cal.get("road", {}).items()))
+        RoadVariant(road, None, 1.0, cal.get("psd_convention", "one-sided-cpm"), changes,
+                    cal.get("psd_a_scale", 1.0), cal.get("psd_n_offset", 0.0)).spec()  # fmt: skip
+    # every road field reaches a default road
+    reached = {k for road in DEFAULT_ROADS for k, _ in applicable(road, tuple(cal["road"].items()))}
+    assert reached == set(cal.get("road", {}))

@@ -45,9 +45,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--calibration",
-        choices=("thesis",),
-        help="thesis: the roads' and car's unknowns set as the joint calibration fitted them"
-        " to the thesis's passive rows (docs/study-calibration.md)",
+        choices=("thesis", "joint"),
+        help="the roads' and car's unknowns set to match the thesis's passive rows: thesis,"
+        " each unknown's best level one at a time (docs/study-thesis-gap.md, the lower E"
+        " when run); joint, the unknowns fitted together (docs/study-calibration.md)",
     )
     add_output_options(p)
     add_jobs_option(p)

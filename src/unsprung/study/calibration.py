@@ -1,8 +1,11 @@
 """Named calibrations of the comparison: the roads' and car's unknowns set as a study chose.
 
-``thesis`` is the setting the joint calibration (docs/study-calibration.md) chose from
-passive runs only; ``scripts/calibration_study.py`` writes it to
-``unsprung/data/thesis_calibration.json``.
+Both are chosen from passive runs only, against the thesis's nominal rows:
+
+- ``thesis``: each unknown's best level one at a time, combined (docs/study-thesis-gap.md);
+  of the two, the lower passive error E when run, so the default calibration;
+- ``joint``: the unknowns fitted together (docs/study-calibration.md;
+  ``scripts/calibration_study.py`` writes ``unsprung/data/joint_calibration.json``).
 """
 
 from __future__ import annotations
@@ -13,14 +16,13 @@ from importlib import resources
 from unsprung.errors import InputError
 
 #: Named calibrations: ``compare --calibration NAME`` reads ``unsprung/data/NAME_calibration.json``.
-CALIBRATIONS = ("thesis",)
+CALIBRATIONS = ("thesis", "joint")
 
 
 def calibration(name: str | None) -> dict:
     """The road and car changes of a calibration (empty for None).
 
-    ``thesis`` is the setting chosen by the joint calibration from passive runs only
-    (docs/study-calibration.md): ``psd_convention``, ``psd_a_scale`` and ``psd_n_offset``
+    A calibration holds ``psd_convention``, ``psd_a_scale`` and ``psd_n_offset``
     (the random layers' A and slope, :class:`unsprung.road.variant.RoadVariant`), ``road``
     (TOML overrides, each applied to the roads that have the field), ``vehicle``
     (parameters), ``tyre`` and ``envelope_scale`` (:class:`unsprung.car.config.SimConfig`).

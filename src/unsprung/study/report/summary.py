@@ -369,7 +369,7 @@ def render_summary(rows: list[RunResult], settings, facts: StudyFacts) -> str:
         f" controllers {', '.join(dict.fromkeys(r['controller'] for r in rows))};"
         f" vehicle {settings.vehicle}"
         + (
-            f"; calibration {settings.calibration} (docs/study-calibration.md: fitted to passive"
+            f"; calibration {settings.calibration} (docs/study-calibration.md: chosen from passive"
             " runs only, so the controllers' findings below are predictions)."
             if getattr(settings, "calibration", None)
             else "."
