@@ -13,7 +13,7 @@ G_Ω(Ω) = A·Ω^-n; since G_φ(φ) = 2π·G_Ω(2πφ), the coefficient per cycl
 
 A calibration can also scale the random layer's A (``a_scale``) and tilt its slope
 (``n_offset``: n + Δn): G(φ) = a_scale·A·φ^-(n + Δn), so the tilt pivots at 1 cycle/m,
-where Table 2.3's A is the PSD itself (a wavelength the wheels see at 1.2–17 Hz between 10
+where Table 2.3's A is the PSD itself (a wavelength the wheels see at 2.8–17 Hz between 10
 and 60 km/h).
 """
 
