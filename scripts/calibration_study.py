@@ -84,7 +84,9 @@ class Study:
     surrogates: jf.Surrogates
     fit: jf.Fit
     per_seed: tuple[jf.Fit, ...]
-    held_out: dict  # "10 → 60" etc.: (fit, predicted E in, predicted E out, best sample row)
+    # "10 → 60 km/h" etc.: (fit, surrogate E at the other speed, the best sample at the
+    # fitted speed, its measured E there and at the other speed)
+    held_out: dict
     profiles: np.ndarray  # (d, len(LEVELS))
     confused: list
 
@@ -95,6 +97,7 @@ def arrange(rows: list[dict], unknowns: tuple[jf.Unknown, ...]) -> jf.Samples:
 
 
 def study(data: jf.Samples) -> Study:
+    """The fits: on every output, per seed, per speed (held out), along each unknown."""
     y = data.y
     every = np.arange(len(data.outputs))
     s_all = jf.fit_surrogates(data.u, y, data.reach)
@@ -108,16 +111,12 @@ def study(data: jf.Samples) -> Study:
         f = jf.minimise(s_all, inside)
         pred_out = float(jf.error(s_all.predict(f.u)[out]))
         measured = jf.error(y[:, inside])
-        best = int(np.nanargmin(np.where(np.isfinite(measured), measured, np.nan)))
+        best = int(np.nanargmin(measured))  # a sample with a failed run has no E
         held[f"{a} → {b} km/h"] = (f, pred_out, best, float(measured[best]),
                                    float(jf.error(y[best, out])))  # fmt: skip
     profiles = np.array([jf.profile(s_all, every, i, LEVELS) for i in range(len(data.unknowns))])
     confused = jf.confusable(s_all, fit.u, every)
     return Study(data, s_all, fit, per_seed, held, profiles, confused)
-
-
-def _value(unk: jf.Unknown, u: float) -> float:
-    return unk.value(u)
 
 
 def _fmt(x: float) -> str:
@@ -127,7 +126,7 @@ def _fmt(x: float) -> str:
 def calibration_json(st: Study) -> dict:
     """The fit on all scenarios as ``compare --calibration joint`` applies it (4 digits)."""
     v = {
-        unk.name: float(f"{_value(unk, u):.4g}")
+        unk.name: float(f"{unk.value(u):.4g}")
         for unk, u in zip(st.data.unknowns, st.fit.u, strict=True)
     }
     band = [v["road.surface.roughness.band_cpm.0"], v["road.surface.roughness.band_cpm.1"]]
@@ -152,15 +151,15 @@ def _fit_table(st: Study) -> list[str]:
     rows = []
     for i, unk in enumerate(st.data.unknowns):
         name, unit, _ = UNKNOWNS[unk.name]
-        seeds = np.array([_value(unk, f.u[i]) for f in st.per_seed])
+        seeds = np.array([unk.value(f.u[i]) for f in st.per_seed])
         edge = " (at its range's edge)" if abs(st.fit.u[i]) > 0.98 else ""
         levels = [
-            f"{_fmt(_value(unk, x))}: {e:.3f}" for x, e in zip(LEVELS, st.profiles[i], strict=True)
+            f"{_fmt(unk.value(x))}: {e:.3f}" for x, e in zip(LEVELS, st.profiles[i], strict=True)
         ]
         flat = np.ptp(st.profiles[i]) < FLAT_E
         rows.append([
             f"{name} ({unit})", f"{_fmt(unk.low)}–{_fmt(unk.high)}",
-            f"**{_fmt(_value(unk, st.fit.u[i]))}**{edge}",
+            f"**{_fmt(unk.value(st.fit.u[i]))}**{edge}",
             f"{_fmt(seeds.mean())} ± {_fmt(seeds.std(ddof=1))} ({_fmt(seeds.min())}–"
             f"{_fmt(seeds.max())})",
             *levels, "no: E moves < 0.01 over its range" if flat else "yes",
