@@ -1810,8 +1810,8 @@ MUTANTS: list[Mutant] = [
         "joint-fit-no-quadratic",
         "the surrogates drop their squared terms",
         JOINT_FIT,
-        "basis = np.hstack([np.ones((ok.sum(), 1)), u[ok][:, cols], u[ok][:, cols] ** 2])",
-        "basis = np.hstack([np.ones((ok.sum(), 1)), u[ok][:, cols], 0 * u[ok][:, cols]])",
+        "return np.hstack([np.ones((u.shape[0], 1)), u, u**2])",
+        "return np.hstack([np.ones((u.shape[0], 1)), u, 0 * u])",
         (JOINT_FIT_TESTS,),
     ),
     Mutant(

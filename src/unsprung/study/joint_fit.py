@@ -74,15 +74,18 @@ class Surrogates:
 
     def predict(self, u: np.ndarray) -> np.ndarray:
         """``y`` of every output at coordinates ``u`` (d,) or (m, d): (n_outputs,) or (m, n)."""
-        u = np.atleast_2d(u)
-        basis = np.hstack([np.ones((u.shape[0], 1)), u, u**2])
-        y = basis @ self.coef.T
+        y = _basis(np.atleast_2d(u)) @ self.coef.T
         return y[0] if y.shape[0] == 1 else y
 
     def effects(self, u: np.ndarray) -> np.ndarray:
         """∂y/∂u at ``u``: (n_outputs, d)."""
         d = u.size
         return self.coef[:, 1 : 1 + d] + 2.0 * self.coef[:, 1 + d :] * u
+
+
+def _basis(u: np.ndarray) -> np.ndarray:
+    """The surrogates' terms (1, u₁ … u_d, u₁² … u_d²) of each row of ``u`` (m, d)."""
+    return np.hstack([np.ones((u.shape[0], 1)), u, u**2])
 
 
 def fit_surrogates(u: np.ndarray, y: np.ndarray, reach: np.ndarray) -> Surrogates:
@@ -97,13 +100,13 @@ def fit_surrogates(u: np.ndarray, y: np.ndarray, reach: np.ndarray) -> Surrogate
     reach : (n_outputs, d) bool array
         Which unknowns act on which output.
     """
-    n, d = u.shape
+    d = u.shape[1]
     coef = np.zeros((y.shape[1], 1 + 2 * d))
     loo = np.full(y.shape[1], np.nan)
     for k in range(y.shape[1]):
         ok = np.isfinite(y[:, k])
         cols = np.flatnonzero(reach[k])
-        basis = np.hstack([np.ones((ok.sum(), 1)), u[ok][:, cols], u[ok][:, cols] ** 2])
+        basis = _basis(u[ok][:, cols])
         if ok.sum() <= basis.shape[1]:
             raise ValueError(f"output {k}: {ok.sum()} samples for {basis.shape[1]} surrogate terms")
         beta, *_ = np.linalg.lstsq(basis, y[ok, k], rcond=None)
