@@ -209,8 +209,10 @@ def _plan_car(i, qpos, sens, coefs, grid_of, g, plan_pos, plan_quat, plan_normal
 
 
 @_jit
-def _seat_car(i, k, qpos, qvel, sens, chassis_z, plan_normal, plan_offset, cst, seat_depth):
-    """Seat simulation i's treads on plan step k's patches; True if a tread moved.
+def _seat_car(i, k, qpos, qvel, sens, chassis_z, plan_normal, plan_offset, cst, seat_depth,
+              settled):  # fmt: skip
+    """Seat simulation i's treads on plan step k's patches; True if a tread moved by more
+    than ``settled`` (m) — a hanging tread left hanging, or one moved by less, has not.
 
     See :meth:`unsprung.car.plant.FullCarPlant.update_patches` for why and how.
     """
@@ -223,7 +225,6 @@ def _seat_car(i, k, qpos, qvel, sens, chassis_z, plan_normal, plan_offset, cst, 
         gap = (n0 * sens[i, a] + n1 * sens[i, a + 1] + n2 * sens[i, a + 2]) - plan_offset[k, i, c]
         if not (gap > 0.0 or gap < -seat_depth):
             continue
-        moved = True
         z0, z1, z2 = chassis_z[i, 0], chassis_z[i, 1], chassis_z[i, 2]
         along = n0 * z0 + n1 * z1 + n2 * z2
         q_now = qpos[i, q_tyre[c]]
@@ -236,6 +237,8 @@ def _seat_car(i, k, qpos, qvel, sens, chassis_z, plan_normal, plan_offset, cst, 
         qvel[i, v_tyre[c]] = rate
         sens[i, a_tpos[c]] = q
         dq = q - q_now
+        if abs(dq) > settled:
+            moved = True
         sens[i, a] += dq * z0
         sens[i, a + 1] += dq * z1
         sens[i, a + 2] += dq * z2
@@ -245,12 +248,13 @@ def _seat_car(i, k, qpos, qvel, sens, chassis_z, plan_normal, plan_offset, cst, 
 @_jit
 def update_patches(step, passes, qpos, qvel, sens, chassis_z, mocap_pos, mocap_quat, coefs,
                    grid_of, g, plan_pos, plan_quat, plan_normal, plan_offset, cst,
-                   seat_depth):  # fmt: skip
+                   seat_depth, settled):  # fmt: skip
     """Every car's ground patches and treads for the coming step (plan step ``step``).
 
     A plan of ``plan_pos.shape[0]`` steps is made when ``step`` is 0; with ``passes`` > 1
     (the enveloping tyre, planned every step) a car whose treads were seated is planned
-    and seated again, up to ``passes`` times, until none of its treads moves.
+    and seated again, up to ``passes`` times, until none of its treads moves by more than
+    ``settled`` (m).
     """
     for i in range(qpos.shape[0]):
         for n in range(passes):
@@ -263,5 +267,116 @@ def update_patches(step, passes, qpos, qvel, sens, chassis_z, mocap_pos, mocap_q
                 for r in range(4):
                     mocap_quat[i, c, r] = plan_quat[step, i, c, r]
             if not _seat_car(i, step, qpos, qvel, sens, chassis_z, plan_normal, plan_offset,
-                             cst, seat_depth):  # fmt: skip
+                             cst, seat_depth, settled):  # fmt: skip
                 break
+
+
+# --- the control step: sensing, actuation, traction control, recording ---------------------
+
+
+@_jit
+def tyre_load_at(q, q_rate, c, cst):
+    """Corner c's tyre load (N) at tyre joint position ``q`` (m) and rate ``q_rate`` (m/s).
+
+    ``cst`` is :attr:`unsprung.car.vehicle.CarInfo.tyre_constants`: per corner f_z0, k_t,
+    c_t, the rim's onset q and its spring's a, b, c, and the joint position at or below
+    which the tread hangs (the hanging position plus a tolerance). The spring and damper
+    force plus the weight below the spring, plus the rim's push past its onset, never
+    negative; exactly 0 for a hanging tread.
+    """
+    if q <= cst[c, 7]:
+        return 0.0
+    x = max(q - cst[c, 3], 0.0)
+    rim = x * (cst[c, 4] + x * (cst[c, 5] + x * cst[c, 6]))
+    return max(((cst[c, 0] + cst[c, 1] * q) + cst[c, 2] * q_rate) + rim, 0.0)
+
+
+@_jit
+def tyre_loads(q, q_rate, cst, out):
+    """:func:`tyre_load_at` of every row of ``q`` and ``q_rate`` (n, 4) into ``out``."""
+    for i in range(q.shape[0]):
+        for c in range(4):
+            out[i, c] = tyre_load_at(q[i, c], q_rate[i, c], c, cst)
+
+
+@_jit
+def sense_corners(sens, columns, gravity, out):
+    """The corner state (n_sim, 7, 4) from ``sens`` (sensordata): ``columns[j·4 + c]`` is
+    signal j of corner c. Rows 1 and 3 (body and hub acceleration) less gravity (proper to
+    world acceleration); rows 4–6 (stroke, its rate, tread travel) change sign (hub travel
+    up is stroke down; tread travel up is tyre compression)."""
+    for i in range(sens.shape[0]):
+        for j in range(7):
+            for c in range(4):
+                v = sens[i, columns[j * 4 + c]]
+                if j == 1 or j == 3:
+                    v = v - gravity
+                elif j >= 4:
+                    v = -v
+                out[i, j, c] = v
+
+
+@_jit
+def any_non_finite(f):
+    """True if an entry of ``f`` (n, 4) is NaN or infinite."""
+    for i in range(f.shape[0]):
+        for c in range(f.shape[1]):
+            if not math.isfinite(f[i, c]):
+                return True
+    return False
+
+
+@_jit
+def apply_forces(f, f_lo, f_hi, ctrl, columns):
+    """``f`` (n, 4) clipped to each corner's [f_lo, f_hi], into ``f`` and ``ctrl[:, columns]``
+    (the actuator saturates: the force recorded is the force applied)."""
+    for i in range(f.shape[0]):
+        for c in range(f.shape[1]):
+            v = min(max(f[i, c], f_lo[c]), f_hi[c])
+            f[i, c] = v
+            ctrl[i, columns[c]] = v
+
+
+@_jit
+def share_torque(qpos, qvel, sens, drive_torque, tyre_cst, cst, ctrl):
+    """Each motor's torque (traction control, see ``FullCarPlant.share_torque``) into ctrl.
+
+    ``cst``: the tyre joints' qpos and dof addresses, the wheel spins' dof addresses, the
+    hubs' forward-speed sensor columns, the motors' ctrl columns (4 each), the slip loop's
+    gain k_ω and the torque cap per corner (4 each), the spin probe's radius over the
+    wheel's and the wheel radius.
+    """
+    q_tyre, v_tyre, v_spin, hub_vx, motor, k_spin, cap, spin_ratio, radius = cst
+    f_z = np.empty(4)
+    for i in range(qpos.shape[0]):
+        total = 0.0
+        for c in range(4):
+            f_z[c] = tyre_load_at(qpos[i, q_tyre[c]], qvel[i, v_tyre[c]], c, tyre_cst)
+            total += f_z[c]
+        for c in range(4):
+            share = drive_torque[i] * (f_z[c] / total) if total > 0.0 else drive_torque[i] * 0.0
+            omega = qvel[i, v_spin[c]] * spin_ratio
+            rolling = sens[i, hub_vx[c]] / radius
+            torque = share - k_spin[c] * (omega - rolling)
+            ctrl[i, motor[c]] = min(max(torque, -cap[c]), cap[c])
+
+
+@_jit
+def record_row(row, qpos, qvel, sens, ctrl, mode, f_est, vel_cols, sens_cols, ctrl_cols,
+               out_qpos, out_x, out_qvel, out_sens, out_ctrl, out_mode, out_f_est):  # fmt: skip
+    """Row ``row`` of a record (:class:`unsprung.car.recorder.Recorder`) from the state:
+    every qpos, the forward position in double, the chosen qvel, sensordata and ctrl
+    columns, each switching mode and estimated frequency."""
+    for i in range(qpos.shape[0]):
+        for j in range(qpos.shape[1]):
+            out_qpos[i, row, j] = qpos[i, j]
+        out_x[i, row] = qpos[i, 0]
+        for j in range(vel_cols.shape[0]):
+            out_qvel[i, row, j] = qvel[i, vel_cols[j]]
+        for j in range(sens_cols.shape[0]):
+            out_sens[i, row, j] = sens[i, sens_cols[j]]
+        for j in range(ctrl_cols.shape[0]):
+            out_ctrl[i, row, j] = ctrl[i, ctrl_cols[j]]
+        for c in range(4):
+            out_mode[i, row, c] = mode[i, c]
+            out_f_est[i, row, c] = f_est[i, c]

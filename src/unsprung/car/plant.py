@@ -67,6 +67,13 @@ TANDEM_PASSES = 8
 SEAT_DEPTH_M = 1e-6
 
 
+#: A tread seated by less than this (m) has settled on its patch: no more plan-and-seat
+#: passes for its car. The passes shrink a tread's move about 0.4 times a pass, and 1 nm
+#: of tyre deflection is 0.3 mN of load on the 300 kN/m tyre (1e-7 of the static load);
+#: a tread left hanging in the air does not move at all.
+SEATED_M = 1e-9
+
+
 def first_front_axle_x(road, info: CarInfo) -> float:
     """The least x (m) the car's front axle can start at: rear axle on the road's grid."""
     return float(road.x[0]) + REAR_AXLE_MIN_X_M + info.wheelbase
@@ -197,7 +204,6 @@ class FullCarPlant:
         self._lag = (
             ActuatorLag(n_sim, cfg.control_dt, cfg.actuator_lag_s) if cfg.actuator_lag_s else None
         )
-        self._sense_flat = self._sense.reshape(n_sim, 28)  # a view
         self.state = CornerState(*(self._sense[:, j] for j in range(7)))
         self.mode = np.zeros((n_sim, 4), dtype=np.int8)
         self.f_est = np.full((n_sim, 4), np.nan)
@@ -229,7 +235,8 @@ class FullCarPlant:
             for c in CORNERS
         ]
         # z components (4 × 4), then stroke, stroke rate and tyre travel: the 7 × 4 state
-        self._i_sense = np.array([s.adr[0] + 2 for s in sensor] + joints)
+        # (as intp: one numba signature whatever MuJoCo's index types)
+        self._i_sense = np.array([s.adr[0] + 2 for s in sensor] + joints, dtype=np.intp)
         self._i_tyre_pos = np.array(joints[8:12])
         self._i_cog_acc = model.sensor("body_acc").adr[0] + 2
         self._i_seat = seat_sensor_columns(model)
@@ -237,14 +244,14 @@ class FullCarPlant:
         self._i_wheel_xy = np.array([[a, a + 1] for a in pos])
         self._i_wheel_pos = np.array([[a, a + 1, a + 2] for a in pos])
         hub_vel = [model.sensor(f"{c}_hub_vel").adr[0] for c in CORNERS]
-        self._i_hub_vx = np.array(hub_vel)  # the hubs' (and probes') speed along x
+        self._i_hub_vx = np.array(hub_vel, dtype=np.intp)  # the hubs' speed along x
         self._i_hub_vel = np.array([[a, a + 1, a + 2] for a in hub_vel])
         self._q_susp = corner_joint_index(model, "susp", "qposadr")
         self._v_susp = corner_joint_index(model, "susp", "dofadr")
         self._q_tyre = corner_joint_index(model, "tyre", "qposadr")
         self._v_tyre = corner_joint_index(model, "tyre", "dofadr")
-        self._a_damper = np.array([model.actuator(f"{c}_damper_act").id for c in CORNERS])
-        self._a_motor = np.array([model.actuator(f"{c}_motor").id for c in CORNERS])
+        self._a_damper = np.array([model.actuator(f"{c}_damper_act").id for c in CORNERS], np.intp)
+        self._a_motor = np.array([model.actuator(f"{c}_motor").id for c in CORNERS], np.intp)
         self._a_steer = np.array([model.actuator(f"{c}_steer_act").id for c in ("fl", "fr")])
         self._f_lo = model.actuator_ctrlrange[self._a_damper, 0]
         self._f_hi = model.actuator_ctrlrange[self._a_damper, 1]
@@ -256,6 +263,12 @@ class FullCarPlant:
             cfg.torque_cap_fraction * cfg.friction * info.f_z0 * info.wheel_radius,
             model.actuator_ctrlrange[self._a_motor, 1],
         )
+        # what unsprung.car.kernels.share_torque reads, in its order
+        self._traction_constants = (
+            self._q_tyre, self._v_tyre, self._v_spin, self._i_hub_vx, self._a_motor,
+            np.asarray(self._k_spin, dtype=float), np.asarray(self.torque_cap, dtype=float),
+            float(info.probe_radius / info.wheel_radius), float(info.wheel_radius),
+        )  # fmt: skip
 
     def _init_patches(self) -> None:
         info = self.info
@@ -300,7 +313,8 @@ class FullCarPlant:
         a millisecond, 10 steps of it put loaded wheels up to 10 mm off the surface their
         deflection gives. And a seated tread has a new deflection, so a new base: a car
         whose treads were seated is planned again from the seated state and seated on
-        that, up to :data:`TANDEM_PASSES` times, until none of its treads moves.
+        that, up to :data:`TANDEM_PASSES` times, until none of its treads moves by more
+        than :data:`SEATED_M`.
 
         **Seating** (the massless-tread limit). The tyre is a spring in series with the
         contact, and the 1 kg below the spring is only there to carry the contact. A MuJoCo
@@ -328,6 +342,7 @@ class FullCarPlant:
             self.sensordata, self._state_sensors.chassis_z, self.mocap_pos, self.mocap_quat,
             grid.coefs, grid.grid_of, grid.constants, self._plan_pos, self._plan_quat,
             self._plan_normal, self._plan_offset, self._patch_constants, SEAT_DEPTH_M,
+            SEATED_M,
         )  # fmt: skip
         self._patch_step += 1
 
@@ -370,23 +385,20 @@ class FullCarPlant:
     # --- the loop's plant interface ------------------------------------------------------
 
     def sense(self) -> CornerState:
-        buf = self._sense
-        np.take(self.sensordata, self._i_sense, axis=1, out=self._sense_flat)
-        buf[:, 1:4:2] -= self.info.gravity  # proper acceleration → world vertical acceleration
-        # hub travel up is stroke down; tread travel up is tyre compression (z_u − z_r falls)
-        buf[:, 4:7] *= -1.0
+        # compiled: proper acceleration → world vertical acceleration; hub travel up is
+        # stroke down, tread travel up is tyre compression (z_u − z_r falls)
+        kernels.sense_corners(self.sensordata, self._i_sense, self.info.gravity, self._sense)
         if self._measured is not None:  # what an ECU's sensors give (car.sensing)
             self._measured.apply(self.state)
         return self.state
 
     def actuate(self, f_c: np.ndarray) -> None:
-        if not np.isfinite(f_c).all():  # a NaN sensor or a broken law: fail that car only
+        if kernels.any_non_finite(f_c):  # a NaN sensor or a broken law: fail that car only
             self._non_finite_force(f_c)
         if self._lag is not None:  # the actuator follows its command with a lag
             f_c = self._lag(f_c)
-        # the actuator saturates: clip here, so the force recorded is the force applied
-        np.minimum(np.maximum(f_c, self._f_lo, out=f_c), self._f_hi, out=f_c)
-        self.ctrl[:, self._a_damper] = f_c
+        # the actuator saturates: clipped here, so the force recorded is the force applied
+        kernels.apply_forces(f_c, self._f_lo, self._f_hi, self.ctrl, self._a_damper)
 
     def _non_finite_force(self, f_c: np.ndarray) -> None:
         t = float(self.batch.bind("time")[0])
@@ -446,16 +458,10 @@ class FullCarPlant:
         drive torque needs on the ground comes from the tyre's grip, not from slip (the
         contact has Coulomb friction, no slip curve).
         """
-        info = self.info
-        f_z = info.tyre_load(self.qpos[:, self._q_tyre], self.qvel[:, self._v_tyre])
-        total = f_z.sum(axis=1, keepdims=True)
-        share = self._drive_torque[:, None] * np.divide(
-            f_z, total, out=np.zeros_like(f_z), where=total > 0.0
-        )
-        omega = self.qvel[:, self._v_spin] * (info.probe_radius / info.wheel_radius)
-        rolling = self.sensordata[:, self._i_hub_vx] / info.wheel_radius
-        torque = share - self._k_spin * (omega - rolling)
-        self.ctrl[:, self._a_motor] = np.clip(torque, -self.torque_cap, self.torque_cap)
+        kernels.share_torque(
+            self.qpos, self.qvel, self.sensordata, self._drive_torque,
+            self.info.tyre_constants, self._traction_constants, self.ctrl,
+        )  # fmt: skip
 
     def advance(self, k: int) -> None:
         cfg = self.cfg

@@ -24,6 +24,7 @@ import tempfile
 
 import numpy as np
 
+from unsprung.car import kernels
 from unsprung.errors import InputError
 
 #: Rows between two releases of the written pages (about 1 MB of record per car).
@@ -78,7 +79,7 @@ class Recorder:
         #: body's angular velocity in its own frame (the free joint's rotational dofs)
         self.vel_index = np.concatenate(
             ([0], plant._v_susp, plant._v_tyre, plant._v_spin, [3, 4, 5])
-        )
+        ).astype(np.intp)
         #: sensordata columns: the 16 corner z signals, CoG acceleration, wheel-centre heights,
         #: the hubs' forward speeds, the wheel centres' x and y, the seats' accelerometers
         #: (x, y, z per seat; none if the model has no seats)
@@ -92,9 +93,9 @@ class Recorder:
                 plant._i_wheel_xy[:, 1],
                 plant._i_seat,
             )
-        ).astype(int)
+        ).astype(np.intp)
         #: ctrl columns: suspension forces, motor torques
-        self.ctrl_index = np.concatenate((plant._a_damper, plant._a_motor))
+        self.ctrl_index = np.concatenate((plant._a_damper, plant._a_motor)).astype(np.intp)
         self._maps = []
         self.qpos = self._array((n, n_rows, model.nq), np.float32)
         self.x = self._array((n, n_rows), np.float64)
@@ -111,14 +112,12 @@ class Recorder:
         return mapped.array
 
     def record(self, row: int, plant) -> None:
-        """Store the plant's state now as ``row``."""
-        self.qpos[:, row] = plant.qpos
-        self.x[:, row] = plant.qpos[:, 0]
-        self.qvel[:, row] = plant.qvel[:, self.vel_index]
-        self.sensors[:, row] = plant.sensordata[:, self.sensor_index]
-        self.ctrl[:, row] = plant.ctrl[:, self.ctrl_index]
-        self.mode[:, row] = plant.mode
-        self.f_est[:, row] = plant.f_est
+        """Store the plant's state now as ``row`` (compiled: one call for every car)."""
+        kernels.record_row(
+            row, plant.qpos, plant.qvel, plant.sensordata, plant.ctrl, plant.mode,
+            plant.f_est, self.vel_index, self.sensor_index, self.ctrl_index, self.qpos,
+            self.x, self.qvel, self.sensors, self.ctrl, self.mode, self.f_est,
+        )  # fmt: skip
         self.rows = row + 1
         if self.rows % RELEASE_ROWS == 0:
             self.release()

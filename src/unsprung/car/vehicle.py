@@ -21,12 +21,14 @@ The MJCF file is the one source of truth for the car's parameters. This module
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
+from unsprung.car import kernels
 from unsprung.errors import InputError
 from unsprung.linear.quarter_car import QuarterCar
 from unsprung.resources import models_dir
@@ -86,24 +88,37 @@ class CarInfo:
         """Rear axle behind the sprung CoG (negative), m."""
         return float(self.corner_x[2])
 
-    def tyre_load(self, tyre_q: np.ndarray, tyre_qd: np.ndarray) -> np.ndarray:
+    def tyre_load(self, tyre_q, tyre_qd) -> np.ndarray:
         """Tyre load F_z per corner (N) from the tyre joints' position (m) and rate (m/s).
 
         The spring and damper force plus the weight of the 1 kg below the spring (the static
-        load at q = 0), never negative: the ground cannot pull. A wheel in the air hangs its
-        tread at the spring's extension under that weight, where the load is exactly zero.
+        load at q = 0), plus the rim's push past where it starts to bottom, never negative:
+        the ground cannot pull. A wheel in the air hangs its tread at the spring's extension
+        under that weight, where the load is exactly zero. ``tyre_q`` is (..., 4), the
+        corners last; ``tyre_qd`` broadcasts to it. Computed by the plant's per-step kernel
+        (:func:`unsprung.car.kernels.tyre_load_at`), so the traces, the checks and the
+        traction control share one formula.
         """
-        load = self.f_z0 + self.k_t * tyre_q + self.c_t * tyre_qd + self.rim_force(tyre_q)
-        load = np.maximum(load, 0.0)
-        # a hanging tread carries nothing: f_z0 + k_t·q rounds to ±1e-13 N there, and a
-        # recorded q (single precision, 2e-9 m) to a few mN
-        return np.where(tyre_q <= self.tyre_hang_q + HANG_TOLERANCE_M, 0.0, load)
+        q = np.asarray(tyre_q, dtype=float)
+        rows = np.ascontiguousarray(q.reshape(-1, 4))
+        rates = np.ascontiguousarray(
+            np.broadcast_to(np.asarray(tyre_qd, dtype=float), q.shape).reshape(-1, 4)
+        )
+        out = np.empty(rows.shape)
+        kernels.tyre_loads(rows, rates, self.tyre_constants, out)
+        return out.reshape(q.shape)
 
-    def rim_force(self, tyre_q: np.ndarray) -> np.ndarray:
-        """The rim's push on the road past where it starts to bottom (N), 0 before."""
-        x = np.maximum(tyre_q - self.rim_q, 0.0)
-        a, b, c = self.rim_stiffness.T
-        return x * (a + x * (b + x * c))
+    @functools.cached_property
+    def tyre_constants(self) -> np.ndarray:
+        """What :func:`unsprung.car.kernels.tyre_load_at` reads, (4, 8) per corner: f_z0,
+        k_t, c_t, the rim's onset position, its spring's a, b, c, and the position at or
+        below which the tread hangs (:attr:`tyre_hang_q` plus :data:`HANG_TOLERANCE_M`: a
+        hanging tread's f_z0 + k_t·q rounds to ±1e-13 N, and a recorded q, single
+        precision, 2e-9 m, to a few mN)."""
+        return np.column_stack(
+            (self.f_z0, self.k_t, self.c_t, self.rim_q, self.rim_stiffness,
+             self.tyre_hang_q + HANG_TOLERANCE_M)
+        ).astype(float)  # fmt: skip
 
     def tyre_deflection(self, tyre_q: np.ndarray) -> np.ndarray:
         """The tyre's deflection from its free radius (m), 0 in the air."""
@@ -133,7 +148,7 @@ class CarInfo:
 
 def corner_joint_index(model: mujoco.MjModel, kind: str, attr: str) -> np.ndarray:
     """``attr`` (``qposadr`` or ``dofadr``) of the joint ``{c}_{kind}`` of each corner."""
-    return np.array([getattr(model.joint(f"{c}_{kind}"), attr)[0] for c in CORNERS])
+    return np.array([getattr(model.joint(f"{c}_{kind}"), attr)[0] for c in CORNERS], np.intp)
 
 
 #: Named elements a car model must have (``{c}`` for each corner), by MjSpec kind.
