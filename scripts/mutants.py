@@ -23,11 +23,15 @@ How it works
    to the checkout's ``models/`` and ``roads/`` — no mutant edits those), and runs each
    distinct test selection once. If any fails the runner aborts: a mutant only counts as
    killed if the unmutated copy passes the same command.
-4. Each mutant gets a fresh copy with its one edit applied; the runner checks that the
-   mutated module is the one Python imports there, then runs
-   ``python -m pytest -x -q -p no:cacheprovider <its tests>`` with cwd = the copy.
+4. Each mutant gets a fresh copy with its one edit applied, then one process checks that
+   the mutated module is the one Python imports there and runs
+   ``pytest -x -q -p no:cacheprovider <its tests>`` with cwd = the copy.
    Subprocesses the tests spawn (``python -m unsprung``, the ``unsprung`` script) inherit
-   ``PYTHONPATH`` and so run the mutated code too.
+   ``PYTHONPATH`` and so run the mutated code too. The copies of one parallel lane are
+   made at one path (the baseline's at the first lane's), and numba's kernel cache and
+   Python's bytecode are kept outside them (``NUMBA_CACHE_DIR``, ``PYTHONPYCACHEPREFIX``):
+   a copy keeps its files' modification times, so it loads what the lane's last copy
+   compiled, and a mutated file, whose time and size the edit changes, is compiled anew.
 
 Road grids are cached on disk by the content of the road spec, not by the code, so the
 runner never lets a test touch ``~/.cache/unsprung``: every pytest run gets
@@ -64,6 +68,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import queue
 import re
 import shutil
 import signal
@@ -155,6 +160,47 @@ IRI_PY = "src/unsprung/road/iri.py"
 ISO2631_PY = "src/unsprung/metrics/iso2631.py"
 
 MUTANTS: list[Mutant] = [
+    # --- the compiled control step ----------------------------------------------------------
+    Mutant(
+        "kernel-forces-not-clipped",
+        "the actuator's command is applied unclipped (no saturation)",
+        KERNELS,
+        "v = min(max(f[i, c], f_lo[c]), f_hi[c])",
+        "v = f[i, c]",
+        ("tests/test_faults.py::test_saturated_actuators_are_clipped_and_reported",),
+    ),
+    Mutant(
+        "kernel-non-finite-force-missed",
+        "a non-finite force is not noticed (the car is not failed, the NaN reaches MuJoCo)",
+        KERNELS,
+        "            if not math.isfinite(f[i, c]):\n",
+        "            if False:\n",
+        ("tests/test_faults.py::test_nan_from_a_sensor_fails_that_car_with_a_clear_reason",),
+    ),
+    Mutant(
+        "kernel-record-ctrl-columns",
+        "the record keeps the first ctrl columns, not the suspension forces and motor torques",
+        KERNELS,
+        "out_ctrl[i, row, j] = ctrl[i, ctrl_cols[j]]",
+        "out_ctrl[i, row, j] = ctrl[i, j]",
+        ("tests/test_recorder.py",),
+    ),
+    Mutant(
+        "kernel-record-mode-dropped",
+        "the switching mode is not recorded (every row 0)",
+        KERNELS,
+        "            out_mode[i, row, c] = mode[i, c]\n",
+        "",
+        ("tests/test_recorder.py",),
+    ),
+    Mutant(
+        "seated-at-1mm",
+        "a tread counts as settled after a 1 mm move (one pass where a landing needs several)",
+        PLANT,
+        "SEATED_M = 1e-9",
+        "SEATED_M = 1e-3",
+        (f"{SIMULATE}::test_the_trace_carries_no_load_in_the_air_and_never_a_negative_one",),
+    ),
     # --- control laws, controllers, registry --------------------------------------------------
     Mutant(
         "laws-skyhook-sign",
@@ -1920,11 +1966,19 @@ def say(line: str) -> None:
         print(line, flush=True)
 
 
-def child_env(root: Path, cache_dir: Path, jobs: int) -> dict[str, str]:
+def child_env(root: Path, cache_dir: Path, jobs: int, keep: Path) -> dict[str, str]:
+    """The environment of a run in the copy ``root``: its ``src/`` first on the path, the
+    road cache ``cache_dir``, and numba's kernels and Python's bytecode cached in the
+    runner's temporary directory ``keep`` (beside, not inside, the copies), so a lane's next copy
+    loads what the last one compiled — both caches check each entry against its source
+    file's size and modification time, which the copies keep and a mutant's edit changes.
+    """
     env = dict(os.environ)
     old = env.get("PYTHONPATH")
     env["PYTHONPATH"] = str(root / "src") + (os.pathsep + old if old else "")
     env["UNSPRUNG_CACHE_DIR"] = str(cache_dir)
+    env["NUMBA_CACHE_DIR"] = str(keep / "numba-cache")
+    env["PYTHONPYCACHEPREFIX"] = str(keep / "pycache")
     if jobs > 1:
         for var in THREAD_VARS:
             env.setdefault(var, "1")
@@ -1993,6 +2047,29 @@ def kill_group(proc: subprocess.Popen) -> None:
 
 def pytest_cmd(tests: tuple[str, ...], basetemp: Path) -> list[str]:
     return [sys.executable, *PYTEST, f"--basetemp={basetemp}", *tests]
+
+
+#: Exit status of a mutant's run whose mutated module is not the one Python imports.
+NOT_MUTATED = 97
+
+
+def mutant_cmd(m: Mutant, root: Path, basetemp: Path) -> list[str]:
+    """pytest on the mutant's tests, in a process that first checks that ``import`` loads
+    the mutated file of the copy (exit :data:`NOT_MUTATED` with the file it loads if not);
+    a mutant that breaks the import itself is left to the tests to report."""
+    expected = str((root / m.path).resolve())
+    code = (
+        "import importlib, pathlib, sys\n"
+        "try:\n"
+        f"    loaded = importlib.import_module({module_of(m.path)!r}).__file__\n"
+        "except Exception:\n"
+        "    loaded = None\n"
+        f"if loaded is not None and pathlib.Path(loaded).resolve() != pathlib.Path({expected!r}):\n"
+        f"    print('imported from', loaded); sys.exit({NOT_MUTATED})\n"
+        "import pytest\n"
+        f"sys.exit(pytest.main({[*PYTEST[2:], f'--basetemp={basetemp}', *m.tests]!r}))\n"
+    )
+    return [sys.executable, "-c", code]
 
 
 _FAILED = re.compile(r"^(FAILED|ERROR) (.+?)(?: - .*)?$")
@@ -2079,20 +2156,6 @@ def check_imports(root: Path, env: dict[str, str]) -> None:
     say(f"baseline imports: unsprung from the copy; models: {where(models)}; roads: {where(roads)}")
 
 
-def check_mutated_module(m: Mutant, root: Path, env: dict[str, str]) -> str | None:
-    """None if the mutated file is what ``import`` loads in the copy, else the problem."""
-    name = module_of(m.path)
-    code = f"import importlib; print(importlib.import_module({name!r}).__file__)"
-    rc, out = run([sys.executable, "-c", code], root, env, 120)
-    if rc != 0:
-        return None  # the mutant breaks the import itself: the tests will say so
-    imported = Path(out.strip().splitlines()[-1]).resolve()
-    expected = (root / m.path).resolve()
-    if imported != expected:
-        return f"{name} is imported from {imported}, not the mutated {expected}"
-    return None
-
-
 # --- baseline and mutants ---------------------------------------------------------------------
 
 
@@ -2114,8 +2177,9 @@ def baseline(
     timeout: float,
 ) -> dict[tuple[str, ...], float]:
     """Run each test selection unmutated; its wall time, or SetupError if one fails."""
-    root = make_workdir(tmp / "baseline", snapshot, files)
-    env = child_env(root, cache, jobs)
+    # in the first lane's place, so that its first mutants load what the baseline compiled
+    root = make_workdir(tmp / "lanes" / "0", snapshot, files)
+    env = child_env(root, cache, jobs, tmp)
     check_imports(root, env)
 
     def one(item: tuple[int, tuple[str, ...]]):
@@ -2143,29 +2207,37 @@ def baseline(
 
 
 def run_mutant(
-    m: Mutant, snapshot: Path, files: list[str], tmp: Path, shared_cache: Path, jobs: int, t: float
+    m: Mutant,
+    slot: Path,
+    snapshot: Path,
+    files: list[str],
+    shared_cache: Path,
+    jobs: int,
+    t: float,
 ) -> Result:
+    """Mutant ``m`` in a fresh copy at ``slot`` (a path the runs of one parallel lane
+    reuse, so that the caches of :func:`child_env` keyed on it serve the next copy)."""
     start = time.monotonic()
-    work = tmp / f"m-{m.id}"
+    shutil.rmtree(slot, ignore_errors=True)
     try:
-        root = make_workdir(work, snapshot, files)
+        root = make_workdir(slot, snapshot, files)
         target = root / m.path
         text = target.read_text(encoding="utf-8")
         target.write_text(text.replace(m.old, m.new, 1), encoding="utf-8")
-        cache = work / "cache" if m.path.startswith(ROAD_CODE) else shared_cache
-        env = child_env(root, cache, jobs)
-        problem = check_mutated_module(m, root, env)
-        if problem:
-            return Result(m, "error", problem, time.monotonic() - start)
-        rc, out = run(pytest_cmd(m.tests, work / "pytest"), root, env, t)
+        cache = slot / "cache" if m.path.startswith(ROAD_CODE) else shared_cache
+        env = child_env(root, cache, jobs, slot.parent.parent)
+        rc, out = run(mutant_cmd(m, root, slot / "pytest"), root, env, t)
         seconds = time.monotonic() - start
+        if rc == NOT_MUTATED:
+            where = out.strip().splitlines()[-1]
+            return Result(m, "error", f"{module_of(m.path)} {where}", seconds)
         if rc is None:
             return Result(m, "timeout", f"timeout ({t:g} s)", seconds)
         if rc == 0:
             return Result(m, "survived", "", seconds)
         return Result(m, "killed", first_failure(out, rc), seconds)
     finally:
-        shutil.rmtree(work, ignore_errors=True)
+        shutil.rmtree(slot, ignore_errors=True)
 
 
 def report(r: Result, width: int) -> None:
@@ -2237,8 +2309,16 @@ def main(argv: list[str] | None = None) -> int:
         width = max(len(m.id) for m in mutants)
         results: list[Result] = []
 
+        lanes: queue.SimpleQueue[Path] = queue.SimpleQueue()
+        for k in range(args.jobs):
+            lanes.put(tmp / "lanes" / str(k))
+
         def one(m: Mutant) -> Result:
-            return run_mutant(m, snapshot, files, tmp, shared_cache, args.jobs, args.timeout)
+            lane = lanes.get()
+            try:
+                return run_mutant(m, lane, snapshot, files, shared_cache, args.jobs, args.timeout)
+            finally:
+                lanes.put(lane)
 
         for r in parallel(one, order, args.jobs):
             results.append(r)

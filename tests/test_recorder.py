@@ -29,8 +29,9 @@ def _plant(rng) -> SimpleNamespace:
         _i_wheel_xy=np.array([[31, 32], [33, 34], [35, 36], [37, 38]]),
         _i_hub_vel=np.array([[22, 23, 24], [25, 26, 27], [28, 29, 39], [0, 1, 2]]),
         _i_seat=np.array([3, 4, 5, 6, 7, 8]),
-        _a_damper=np.array([0, 1, 2, 3]),
-        _a_motor=np.array([4, 5, 6, 7]),
+        # not the first ctrl columns, so a record of the wrong ones shows
+        _a_damper=np.array([3, 1, 2, 0]),
+        _a_motor=np.array([8, 9, 11, 10]),
         qpos=np.zeros((N_CARS, NQ)),
         qvel=np.zeros((N_CARS, NV)),
         sensordata=np.zeros((N_CARS, NSENSOR)),
