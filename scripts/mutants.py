@@ -20,9 +20,10 @@ How it works
 3. Baseline: in an unmutated copy the runner checks that ``import unsprung`` comes from the
    copy's ``src/`` (``PYTHONPATH=<copy>/src`` is put first; the editable install's finder
    then only supplies the data packages ``unsprung.models`` / ``unsprung.roads``, which map
-   to the checkout's ``models/`` and ``roads/`` — no mutant edits those), and runs each
-   distinct test selection once. If any fails the runner aborts: a mutant only counts as
-   killed if the unmutated copy passes the same command.
+   to the checkout's ``models/`` and ``roads/`` — no mutant edits those), and runs the
+   union of the test selections once, on ``--jobs`` pytest-xdist workers. If a test fails
+   the runner aborts: a mutant only counts as killed if the unmutated copy passes the tests
+   that kill it.
 4. Each mutant gets a fresh copy with its one edit applied, then one process checks that
    the mutated module is the one Python imports there and runs
    ``pytest -x -q -p no:cacheprovider <its tests>`` with cwd = the copy.
@@ -77,6 +78,7 @@ import sys
 import tempfile
 import threading
 import time
+import xml.etree.ElementTree as ET
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
@@ -2167,6 +2169,31 @@ class Result:
     seconds: float
 
 
+def union(selections: list[tuple[str, ...]]) -> list[str]:
+    """Every test file and node id of ``selections`` once (a node id not when its file is
+    there whole), in order."""
+    items = list(dict.fromkeys(t for sel in selections for t in sel))
+    whole = {t for t in items if "::" not in t}
+    return [t for t in items if "::" not in t or t.split("::")[0] not in whole]
+
+
+def _case_ids(report: Path, root: Path) -> tuple[dict[str, float], list[str]]:
+    """pytest's JUnit report as ``{node id: seconds}`` and the node ids that failed."""
+    seconds, failed = {}, []
+    for case in ET.parse(report).iter("testcase"):
+        parts = case.get("classname", "").split(".")
+        # the module is the longest prefix of the class name that is a file of the copy
+        k = next(
+            (k for k in range(len(parts), 0, -1) if (root / f"{'/'.join(parts[:k])}.py").is_file()),
+            0,
+        )
+        node = "::".join(["/".join(parts[:k]) + ".py", *parts[k:], case.get("name", "")])
+        seconds[node] = seconds.get(node, 0.0) + float(case.get("time") or 0.0)
+        if case.find("failure") is not None or case.find("error") is not None:
+            failed.append(node)
+    return seconds, failed
+
+
 def baseline(
     selections: list[tuple[str, ...]],
     snapshot: Path,
@@ -2176,34 +2203,45 @@ def baseline(
     jobs: int,
     timeout: float,
 ) -> dict[tuple[str, ...], float]:
-    """Run each test selection unmutated; its wall time, or SetupError if one fails."""
+    """Run the union of the test selections unmutated, once, on ``jobs`` pytest-xdist
+    workers; each selection's seconds (the sum of its tests'), or SetupError if a test
+    fails. A selection passes if every test in it passes, so one run of them all judges
+    every selection, where a run per selection ran the files that several share again
+    for each."""
     # in the first lane's place, so that its first mutants load what the baseline compiled
     root = make_workdir(tmp / "lanes" / "0", snapshot, files)
     env = child_env(root, cache, jobs, tmp)
     check_imports(root, env)
-
-    def one(item: tuple[int, tuple[str, ...]]):
-        i, tests = item
-        start = time.monotonic()
-        rc, out = run(pytest_cmd(tests, tmp / f"baseline-pytest-{i}"), root, env, timeout)
-        return tests, rc, out, time.monotonic() - start
-
-    times: dict[tuple[str, ...], float] = {}
-    failures = []
-    for tests, rc, out, seconds in parallel(one, list(enumerate(selections)), jobs):
-        times[tests] = seconds
-        if rc == 0:
-            say(f"baseline ok      {' '.join(tests)}  {seconds:.1f} s  ({summary(out)})")
-        else:
-            what = "timeout" if rc is None else "FAILED"
-            say(f"baseline {what:<7} {' '.join(tests)}  {seconds:.1f} s")
-            failures.append(f"{' '.join(tests)} ({what}):\n{tail(out)}")
-    if failures:
+    tests = union(selections)
+    report = tmp / "baseline.xml"
+    workers = ["-n", str(jobs)] if jobs > 1 else ["-n", "0"]
+    cmd = [
+        sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *workers,
+        f"--basetemp={tmp / 'baseline-pytest'}", f"--junitxml={report}", *tests,
+    ]  # fmt: skip
+    start = time.monotonic()
+    rc, out = run(cmd, root, env, timeout)
+    seconds = time.monotonic() - start
+    if rc is None:
+        raise SetupError(f"the baseline timed out after {timeout:g} s:\n{tail(out)}")
+    case_seconds, failed = _case_ids(report, root) if report.is_file() else ({}, [])
+    if rc != 0 or failed:
         raise SetupError(
-            "the unmutated copy does not pass its tests, so no mutant can be judged:\n"
-            + "\n".join(failures)
+            "the unmutated copy does not pass its tests, so no mutant can be judged: "
+            + (", ".join(failed) if failed else f"pytest exit {rc}")
+            + f"\n{tail(out)}"
         )
-    return times
+    say(
+        f"baseline ok      {len(tests)} files and tests, one run  {seconds:.1f} s  ({summary(out)})"
+    )
+
+    def cost(sel: tuple[str, ...]) -> float:
+        return sum(
+            t for node, t in case_seconds.items()
+            if any(node == s or node.startswith(s + ("::" if "::" not in s else "[")) for s in sel)
+        )  # fmt: skip
+
+    return {sel: cost(sel) for sel in selections}
 
 
 def run_mutant(
