@@ -29,10 +29,10 @@ How it works
    ``pytest -x -q -p no:cacheprovider <its tests>`` with cwd = the copy.
    Subprocesses the tests spawn (``python -m unsprung``, the ``unsprung`` script) inherit
    ``PYTHONPATH`` and so run the mutated code too. The copies of one parallel lane are
-   made at one path (the baseline's at the first lane's), and numba's kernel cache and
-   Python's bytecode are kept outside them (``NUMBA_CACHE_DIR``, ``PYTHONPYCACHEPREFIX``):
-   a copy keeps its files' modification times, so it loads what the lane's last copy
-   compiled, and a mutated file, whose time and size the edit changes, is compiled anew.
+   made at one path (the baseline's at the first lane's), and numba's kernel cache is kept
+   outside them (``NUMBA_CACHE_DIR``): a copy keeps its files' modification times, so it
+   loads the kernels the lane's last copy compiled, and a mutated file, whose time and
+   size the edit changes, is compiled anew.
 
 Road grids are cached on disk by the content of the road spec, not by the code, so the
 runner never lets a test touch ``~/.cache/unsprung``: every pytest run gets
@@ -226,7 +226,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "two_state(-zu_dot * stroke_dot > 0, stroke_dot, c_a)",
         "two_state(zu_dot * stroke_dot > 0, stroke_dot, c_a)",
-        (CONTROL, LAW_TABLES),
+        (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "laws-sa-linear-csky",
@@ -234,7 +234,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "alpha * c_max + (1 - alpha) * c_max * ratio",
         "alpha * c_max + (1 - alpha) * c_a * ratio",
-        (CONTROL, LAW_TABLES),
+        (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "laws-sa-hybrid-sigma-gh-sign",
@@ -242,7 +242,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "sigma_gh = np.where(-zu_dot * stroke_dot > 0, zu_dot, 0.0)",
         "sigma_gh = np.where(-zu_dot * stroke_dot > 0, -zu_dot, 0.0)",
-        (CONTROL, LAW_TABLES),
+        (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "laws-clipped-no-cap",
@@ -298,7 +298,7 @@ MUTANTS: list[Mutant] = [
         CONTROLLERS,
         "laws.sa_skyhook_add(s.zs_ddot, s.stroke_dot, self.c_a)",
         "laws.sa_skyhook_add(s.zs_dot, s.stroke_dot, self.c_a)",
-        (CONTROL, LAW_TABLES),
+        (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "ctrl-sa-gh-add-body-acc",
@@ -306,7 +306,7 @@ MUTANTS: list[Mutant] = [
         CONTROLLERS,
         "laws.sa_groundhook_add(s.zu_ddot, s.stroke_dot, self.c_a)",
         "laws.sa_groundhook_add(s.zs_ddot, s.stroke_dot, self.c_a)",
-        (CONTROL, LAW_TABLES),
+        (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "ctrl-sa-mixed-hz-as-rad",
@@ -314,7 +314,7 @@ MUTANTS: list[Mutant] = [
         CONTROLLERS,
         'omega = 2 * np.pi * self.params["f_alpha_hz"]',
         'omega = self.params["f_alpha_hz"]',
-        (CONTROL, LAW_TABLES),
+        (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "ctrl-lqr-state-order",
@@ -837,7 +837,7 @@ MUTANTS: list[Mutant] = [
         SWEEPSPEC_PY,
         '        params["c_a"] = float(run["c_a"])',
         "        pass",
-        (SWEEP,),
+        (f"{SWEEP}::test_a_run_that_cannot_start_fails_alone_and_its_batch_mates_run",),
     ),
     Mutant(
         "variant-radpm-exponent",
@@ -1099,7 +1099,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/control/controllers.py",
         "u = np.stack((s.zs_ddot, s.tyre_defl), axis=-1)",
         "u = np.stack((s.tyre_defl, s.zs_ddot), axis=-1)",
-        ("tests/test_h2.py",),
+        ("tests/test_h2.py::test_h2_on_the_rig_matches_its_closed_loop",),
     ),
     Mutant(
         "h2-no-holding-weight",
@@ -1107,7 +1107,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/control/h2.py",
         "q = q_c * np.outer(p.c_c, p.c_c) + q_rh * np.outer(p.c_rh, p.c_rh)",
         "q = q_c * np.outer(p.c_c, p.c_c)",
-        ("tests/test_h2.py",),
+        ("tests/test_h2.py::test_the_h2_gain_is_the_minimum_of_its_cost",),
     ),
     Mutant(
         "h2-filter-hold-without-dt",
@@ -1115,7 +1115,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/control/h2.py",
         "block[:n, n:] = b * dt",
         "block[:n, n:] = b",
-        ("tests/test_h2.py",),
+        ("tests/test_h2.py::test_discrete_filters_are_the_exact_hold_of_the_continuous_ones",),
     ),
     Mutant(
         "h2-uns-reference-sign",
@@ -1123,7 +1123,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/control/h2.py",
         "uns_gain[3] = qc.c_a  # F = −c_a ż_u",
         "uns_gain[3] = -qc.c_a  # F = −c_a ż_u",
-        ("tests/test_h2.py",),
+        ("tests/test_h2.py::test_h2_powers_are_the_frequency_domain_integrals",),
     ),
     # --- road preview ------------------------------------------------------------------------
     Mutant(
@@ -1318,7 +1318,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/car/trace.py",
         "qpos, x = rec.qpos[i, :n], rec.x[i, :n]",
         "qpos, x = rec.qpos[(i + 1) % rec.qpos.shape[0], :n], rec.x[i, :n]",
-        ("tests/test_determinism.py",),
+        ("tests/test_determinism.py::test_identical_across_thread_counts_and_batch_compositions",),
     ),
     Mutant(
         "figures-not-collected",
@@ -1970,17 +1970,19 @@ def say(line: str) -> None:
 
 def child_env(root: Path, cache_dir: Path, jobs: int, keep: Path) -> dict[str, str]:
     """The environment of a run in the copy ``root``: its ``src/`` first on the path, the
-    road cache ``cache_dir``, and numba's kernels and Python's bytecode cached in the
-    runner's temporary directory ``keep`` (beside, not inside, the copies), so a lane's next copy
-    loads what the last one compiled — both caches check each entry against its source
-    file's size and modification time, which the copies keep and a mutant's edit changes.
+    road cache ``cache_dir``, and numba's kernels cached in the runner's temporary
+    directory ``keep`` (beside, not inside, the copies), so a lane's next copy loads what
+    the last one compiled (8–10 s a run saved where a car runs): numba checks each entry
+    against its source file's size and modification time, which the copies keep and a
+    mutant's edit changes. (Python's bytecode is not redirected so: a
+    ``PYTHONPYCACHEPREFIX`` moves every installed package's bytecode too, and measured
+    2 s slower a run.)
     """
     env = dict(os.environ)
     old = env.get("PYTHONPATH")
     env["PYTHONPATH"] = str(root / "src") + (os.pathsep + old if old else "")
     env["UNSPRUNG_CACHE_DIR"] = str(cache_dir)
     env["NUMBA_CACHE_DIR"] = str(keep / "numba-cache")
-    env["PYTHONPYCACHEPREFIX"] = str(keep / "pycache")
     if jobs > 1:
         for var in THREAD_VARS:
             env.setdefault(var, "1")

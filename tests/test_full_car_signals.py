@@ -85,30 +85,6 @@ def pothole_stretch(potholes):
 
 
 @pytest.fixture(scope="module")
-def semi_active_runs(pothole_stretch):
-    runs = simulate_batch(pothole_stretch, 10.0, SEMI_ACTIVE)
-    return dict(zip(SEMI_ACTIVE, runs, strict=True))
-
-
-def test_there_are_semi_active_laws_to_check():
-    assert len(SEMI_ACTIVE) >= 8
-
-
-@pytest.mark.parametrize("name", SEMI_ACTIVE)
-def test_semi_active_forces_dissipate_in_the_trace(semi_active_runs, name):
-    run = semi_active_runs[name]
-    tr = run.trace
-    assert run.ok
-    stroke_velocity = tr.zs_dot - tr.zu_dot  # from the velocity sensors
-    # the force of row k was computed from the state recorded at row k − 1
-    power = tr.f_c[1:] * stroke_velocity[:-1]
-    assert np.abs(tr.f_c).max() > 300.0  # the law does act, N
-    # ≤ 1e-3 W: the trace holds forces and velocities in single precision (7 digits of
-    # ~1 kN and ~1 m/s); a law pushing with the stroke gives hundreds of W
-    assert power.max() < 1e-3
-
-
-@pytest.fixture(scope="module")
 def passive_run(pothole_stretch):
     return simulate(pothole_stretch, 10.0, "passive")
 
@@ -304,3 +280,29 @@ def test_the_seats_accelerometers_are_the_rigid_bodys_kinematics(passive_run):
     # pitch is the rotation about y, the body rate's second component, weighted by We
     pitch_w = apply_weighting(alpha[:, 1], fs, "we")
     assert passive_run.kpis["seat_rear_pitch_aw"] == pytest.approx(float(aw(pitch_w)), rel=1e-9)
+
+
+# the ten semi-active laws' runs last: a failure in the cheaper tests above stops a run
+# (pytest -x, as the mutation runner uses it) before this fixture is built
+@pytest.fixture(scope="module")
+def semi_active_runs(pothole_stretch):
+    runs = simulate_batch(pothole_stretch, 10.0, SEMI_ACTIVE)
+    return dict(zip(SEMI_ACTIVE, runs, strict=True))
+
+
+def test_there_are_semi_active_laws_to_check():
+    assert len(SEMI_ACTIVE) >= 8
+
+
+@pytest.mark.parametrize("name", SEMI_ACTIVE)
+def test_semi_active_forces_dissipate_in_the_trace(semi_active_runs, name):
+    run = semi_active_runs[name]
+    tr = run.trace
+    assert run.ok
+    stroke_velocity = tr.zs_dot - tr.zu_dot  # from the velocity sensors
+    # the force of row k was computed from the state recorded at row k − 1
+    power = tr.f_c[1:] * stroke_velocity[:-1]
+    assert np.abs(tr.f_c).max() > 300.0  # the law does act, N
+    # ≤ 1e-3 W: the trace holds forces and velocities in single precision (7 digits of
+    # ~1 kN and ~1 m/s); a law pushing with the stroke gives hundreds of W
+    assert power.max() < 1e-3

@@ -72,66 +72,6 @@ def test_doubt_is_graded_and_a_ratio_inherits_the_passive_runs():
     assert "**Physically doubtful runs: 0 of 2 major, 1 minor**" in text
 
 
-@pytest.fixture
-def road(tmp_path):
-    path = tmp_path / "short_c.toml"
-    path.write_text(ROAD)
-    return path
-
-
-def test_every_controller_is_tabulated_and_the_discussion_is_of_what_ran(tmp_path, road, capsys):
-    out = tmp_path / "out"
-    argv = ["compare", "--roads", str(road), "--speeds", "36", "72", "--controllers",
-            "passive", "frs-qc", "gh", "lqr", "--vehicle", "conventional", "--out", str(out),
-            "--no-rrd", "--jobs", "1"]  # fmt: skip
-    assert main(argv) == 0
-    err = capsys.readouterr().err
-    # a progress line per batch (two speeds: two batches), off a terminal
-    assert err.count("done (") == 2, err
-    summary = (out / "summary.md").read_text()
-    relative = summary.split("Relative to the passive car")[1].split("![")[0]
-    for name in ("frs-qc", "gh", "lqr"):
-        assert f"| {name} |" in relative, name
-    # the discussion names the car that ran, with its parameters, and no law that did not
-    rows = list(csv.DictReader((out / "kpis.csv").open()))
-    assert {r["vehicle"] for r in rows} == {"conventional"}
-    discussion = summary.split("## Where and why we differ")[1]
-    assert "(`conventional`)" in discussion and "unsprung mass 56 / 56 kg" in discussion
-    assert "70 kg" not in discussion and "**FRS.**" not in discussion
-    assert "k_s 25000 / 30000 N/m" in discussion
-
-
-def test_report_html_is_one_page_with_every_figure_embedded(tmp_path, road):
-    out = tmp_path / "out"
-    argv = ["compare", "--roads", str(road), "--speeds", "60", "--controllers", "passive",
-            "sh", "--out", str(out), "--no-rrd", "--jobs", "1"]  # fmt: skip
-    assert main(argv) == 0
-    page = (out / "report.html").read_text()
-
-    class Images(html.parser.HTMLParser):
-        def __init__(self):
-            super().__init__()
-            self.src, self.tables = [], 0
-
-        def handle_starttag(self, tag, attrs):
-            if tag == "img":
-                self.src.append(dict(attrs)["src"])
-            self.tables += tag == "table"
-
-    parser = Images()
-    parser.feed(page)
-    parser.close()
-    figures = sorted(out.glob("fig_*.png"))
-    # the case's ratios and absolute values, its time histories and spectra, the overview
-    assert [f.name for f in figures] == [
-        "fig_overview.png", "fig_short_c_60.png", "fig_short_c_60_signals.png"
-    ]  # fmt: skip
-    assert len(parser.src) == len(figures)
-    assert all(s.startswith("data:image/png;base64,") for s in parser.src)  # offline
-    assert parser.tables >= 3 and '<h1 id="full-car-comparison">Full-car comparison</h1>' in page
-    assert not math.isnan(len(page))
-
-
 def test_a_drawn_figure_leaves_nothing_behind_for_the_cycle_collector():
     # a closed matplotlib figure is a web of reference cycles: left to the automatic
     # collector, a worker drawing its signal figures held 60 MB more at its peak. With
@@ -420,3 +360,65 @@ def test_the_discussion_says_a_preview_law_reads_the_road_ahead():
     assert "study-preview.md" in with_preview
     (without,) = _control(settings, ["passive", "h2"])
     assert "road ahead" not in without
+
+
+# the two tests that run a comparison last: a failure in the cheaper tests above stops a
+# run (pytest -x, as the mutation runner uses it) before they start
+@pytest.fixture
+def road(tmp_path):
+    path = tmp_path / "short_c.toml"
+    path.write_text(ROAD)
+    return path
+
+
+def test_every_controller_is_tabulated_and_the_discussion_is_of_what_ran(tmp_path, road, capsys):
+    out = tmp_path / "out"
+    argv = ["compare", "--roads", str(road), "--speeds", "36", "72", "--controllers",
+            "passive", "frs-qc", "gh", "lqr", "--vehicle", "conventional", "--out", str(out),
+            "--no-rrd", "--jobs", "1"]  # fmt: skip
+    assert main(argv) == 0
+    err = capsys.readouterr().err
+    # a progress line per batch (two speeds: two batches), off a terminal
+    assert err.count("done (") == 2, err
+    summary = (out / "summary.md").read_text()
+    relative = summary.split("Relative to the passive car")[1].split("![")[0]
+    for name in ("frs-qc", "gh", "lqr"):
+        assert f"| {name} |" in relative, name
+    # the discussion names the car that ran, with its parameters, and no law that did not
+    rows = list(csv.DictReader((out / "kpis.csv").open()))
+    assert {r["vehicle"] for r in rows} == {"conventional"}
+    discussion = summary.split("## Where and why we differ")[1]
+    assert "(`conventional`)" in discussion and "unsprung mass 56 / 56 kg" in discussion
+    assert "70 kg" not in discussion and "**FRS.**" not in discussion
+    assert "k_s 25000 / 30000 N/m" in discussion
+
+
+def test_report_html_is_one_page_with_every_figure_embedded(tmp_path, road):
+    out = tmp_path / "out"
+    argv = ["compare", "--roads", str(road), "--speeds", "60", "--controllers", "passive",
+            "sh", "--out", str(out), "--no-rrd", "--jobs", "1"]  # fmt: skip
+    assert main(argv) == 0
+    page = (out / "report.html").read_text()
+
+    class Images(html.parser.HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.src, self.tables = [], 0
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "img":
+                self.src.append(dict(attrs)["src"])
+            self.tables += tag == "table"
+
+    parser = Images()
+    parser.feed(page)
+    parser.close()
+    figures = sorted(out.glob("fig_*.png"))
+    # the case's ratios and absolute values, its time histories and spectra, the overview
+    assert [f.name for f in figures] == [
+        "fig_overview.png", "fig_short_c_60.png", "fig_short_c_60_signals.png"
+    ]  # fmt: skip
+    assert len(parser.src) == len(figures)
+    assert all(s.startswith("data:image/png;base64,") for s in parser.src)  # offline
+    assert parser.tables >= 3 and '<h1 id="full-car-comparison">Full-car comparison</h1>' in page
+    assert not math.isnan(len(page))
