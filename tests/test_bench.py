@@ -28,7 +28,7 @@ def test_quick_benchmark_has_every_figure():
     # the scipy peer is a cross-check too: the same car, the same UNS law, a small road
     assert abs(res["peer_vdv_v"] / res["mujoco_vdv_v"] - 1) < 0.05
     # the kernels are compiled once and then loaded from numba's cache: the warm run skips
-    # the 2.7 s of compiling (measured: cold 3.6 s, warm 0.8 s); a cache that is not written
+    # the 4–8 s of compiling (measured: cold 4.7–8.2 s, warm 0.45–0.55 s); a cache not written
     # or not found compiles again in the warm run, leaving compile_s near 0
     assert res["compile_s"] > 0.3 * res["first_run_cold_s"]
 

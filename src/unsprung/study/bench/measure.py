@@ -20,10 +20,14 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
 - peak resident memory of one run and of the default comparison (child processes; the
   comparison's main process and, separately, its largest worker);
 - ``ratio_compare_to_limit``: the default comparison's wall time over MuJoCo's own limit
-  for it, its car-steps at the bare plane step's cost shared over the cores;
+  for it, its car-steps at the bare plane step's cost shared over the cores — that step
+  timed just before and just after the comparison (``compare_plane_us``, their mean), as
+  the host's speed drifts over a bench run (the plane step has read 41–61 µs in one
+  afternoon) and a limit must be of the same minutes as the wall time it divides;
 - ``ratio_sweep_to_limit`` and ``compile_s`` (:mod:`unsprung.study.bench.sweep`): a
-  200-run sweep, no recordings or figures, against the same limit; and what compiling the
-  per-step kernels adds to the first run after an install.
+  200-run sweep, no recordings or figures, against the same limit (``sweep_plane_us``,
+  bracketing it likewise); and what compiling the per-step kernels adds to the first run
+  after an install.
 
 ``scaling`` (``unsprung bench --scaling``, :mod:`unsprung.study.bench.scaling`) adds the
 throughput against cars per batch and worker processes, as a table and a figure.
@@ -37,40 +41,15 @@ import subprocess
 import sys
 import time
 
-import mujoco
 import numpy as np
 
+from unsprung.study.bench.limit import SPEED_KMH, bracketed, median_time, mj_steps, rolling_data
 from unsprung.study.progress import Progress
 
 ROAD = "gerotek_fatigue"
-SPEED_KMH = 60.0
 #: The scipy peer's stretch of the class A road (start, length, m): 5.6 s at 60 km/h with
 #: its flat lead-in and run-out, enough for VDV and the cost per simulated second.
 PEER_WINDOW_M = (20.0, 60.0)
-
-
-def _median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
-
-
-def _rolling_data(model, speed: float, x0: float = 5.0):
-    data = mujoco.MjData(model)
-    data.qpos[0], data.qpos[2], data.qvel[0] = x0, 0.55, speed
-    probe = model.geom("fl_probe").size[0]
-    for c in ("fl", "fr", "rl", "rr"):
-        data.qvel[model.joint(f"{c}_spin").dofadr[0]] = speed / probe
-    mujoco.mj_forward(model, data)
-    return data
-
-
-def _steps(model, data, n: int) -> None:
-    for _ in range(n):
-        mujoco.mj_step(model, data)
 
 
 def step_costs(rounds: int = 5, n: int = 2000) -> dict:
@@ -89,7 +68,7 @@ def step_costs(rounds: int = 5, n: int = 2000) -> dict:
     speed = SPEED_KMH / 3.6
     road = load_road(ROAD)
     plane, _ = build_car()
-    d = _rolling_data(plane, speed)
+    d = rolling_data(plane, speed)
     model, info = build_car(road)
     plant = FullCarPlant(model, info, [road], [speed], SimConfig())
 
@@ -104,8 +83,8 @@ def step_costs(rounds: int = 5, n: int = 2000) -> dict:
 
     names = ("passive", "uns", "stft")
     for r in range(rounds):
-        plane_us = 1e6 * _median_time(lambda: _steps(plane, d, n), 1) / n
-        road_us = 1e6 * _median_time(road_steps, 1) / n
+        plane_us = 1e6 * median_time(lambda: mj_steps(plane, d, n), 1) / n
+        road_us = 1e6 * median_time(road_steps, 1) / n
         add("plane_us", plane_us)
         add("road_us", road_us)
         # rotate the order: the first run after the bare steps was measured slower
@@ -120,9 +99,9 @@ def step_costs(rounds: int = 5, n: int = 2000) -> dict:
         out[f"{name}_real_time_factor"] = 1e-3 / (out[f"{name}_us"] * 1e-6)
     for contact, steps in (("hfield-probe", n), ("full-radius", n // 10)):
         m, _ = build_car(road, contact=contact)
-        dd = _rolling_data(m, speed)
+        dd = rolling_data(m, speed)
         key = contact.replace("-", "_") + "_us"
-        out[key] = 1e6 * _median_time(lambda m=m, dd=dd, k=steps: _steps(m, dd, k), 3) / steps
+        out[key] = 1e6 * median_time(lambda m=m, dd=dd, k=steps: mj_steps(m, dd, k), 3) / steps
     return out
 
 
@@ -142,7 +121,7 @@ def stft_update(repeats: int = 5, n: int = 2000) -> dict:
             for s in samples[est.n :]:
                 est.push(s)
 
-        out[f"stft_per_corner_us_{n_sim}car"] = 1e6 * _median_time(push, repeats) / n / (4 * n_sim)
+        out[f"stft_per_corner_us_{n_sim}car"] = 1e6 * median_time(push, repeats) / n / (4 * n_sim)
     return out
 
 
@@ -234,7 +213,7 @@ print('WORKERS', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
     out = {"one_run_peak_rss_mb": int(one[-1]) / 1024.0}
     if not full:
         return out
-    lines = _child(code)
+    lines, plane_us = bracketed(lambda: _child(code))
     result = next(line for line in lines if line.startswith("RESULT")).split()
     out.update(
         compare_wall_s=float(result[1]),
@@ -246,6 +225,7 @@ print('WORKERS', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
         compare_worker_peak_rss_mb=int(next(x for x in lines if x.startswith("WORKERS")).split()[1])
         / 1024.0,
         threads=os.cpu_count(),
+        compare_plane_us=plane_us,
     )
     return out
 
@@ -264,7 +244,7 @@ def run_bench(full: bool = True, out_dir: str = "results/bench", rounds: int = 5
          lambda: batch_and_memory(out_dir, full)),
     ]  # fmt: skip
     if full:
-        stages.append(("200-run sweep", lambda: sweep_figures(res["plane_us"])))
+        stages.append(("200-run sweep", sweep_figures))
     bar = Progress(len(stages), "stages")
     for label, stage in stages:
         res.update(stage())
@@ -278,7 +258,7 @@ def run_bench(full: bool = True, out_dir: str = "results/bench", rounds: int = 5
         )
         # MuJoCo's own limit for the comparison: its car-steps at the bare plane step's
         # cost, shared over the cores
-        limit_s = res["compare_sim_steps"] * res["plane_us"] * 1e-6 / res["cpus"]
+        limit_s = res["compare_sim_steps"] * res["compare_plane_us"] * 1e-6 / res["cpus"]
         res["compare_limit_s"] = limit_s
         res["ratio_compare_to_limit"] = res["compare_wall_s"] / limit_s
     return res

@@ -68,8 +68,10 @@ def car_steps(sweep) -> int:
     return sum(per_seed[r["seed"]] for r in sweep.runs)
 
 
-def sweep_figures(plane_us: float, runs: int = 200) -> dict:
-    """The sweep's wall time, car-steps and ratio to MuJoCo's limit (``plane_us``, µs)."""
+def sweep_figures(runs: int = 200) -> dict:
+    """The sweep's wall time, car-steps and ratio to MuJoCo's limit: its car-steps at the
+    bare plane step timed just before and after it (``sweep_plane_us``), over the cores."""
+    from unsprung.study.bench.limit import bracketed
     from unsprung.study.sweep.run import run_sweep
     from unsprung.study.sweep.spec import parse_sweep
 
@@ -77,10 +79,14 @@ def sweep_figures(plane_us: float, runs: int = 200) -> dict:
     warm_roads(sweep)
     steps = car_steps(sweep)
     cores = os.cpu_count() or 1
-    with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        result = run_sweep(sweep, Path(tmp), workers=cores, progress=False)
-        wall = time.perf_counter() - t0
+
+    def timed():
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            result = run_sweep(sweep, Path(tmp), workers=cores, progress=False)
+            return result, time.perf_counter() - t0
+
+    (result, wall), plane_us = bracketed(timed)
     if result.ran != len(sweep.runs) or result.lost:
         raise RuntimeError(f"the bench's sweep lost runs: {result.lost}")
     limit = steps * plane_us * 1e-6 / cores
@@ -88,6 +94,7 @@ def sweep_figures(plane_us: float, runs: int = 200) -> dict:
         "sweep_runs": len(sweep.runs),
         "sweep_car_steps": steps,
         "sweep_wall_s": wall,
+        "sweep_plane_us": plane_us,
         "sweep_limit_s": limit,
         "ratio_sweep_to_limit": wall / limit,
     }
