@@ -8,7 +8,8 @@
 - :mod:`~unsprung.car.config`: :class:`SimConfig` (steps, rates, driver, checks);
 - :mod:`~unsprung.car.kinematics`: the position and velocity sensors, from the state;
 - :mod:`~unsprung.car.kernels`: the per-step work between MuJoCo's steps (sensors from the
-  state, ground patches, tread seating), compiled with numba;
+  state, ground patches, tread seating) and of each control step (sensing, actuation,
+  traction control with the tyre load, recording), compiled with numba;
 - :mod:`~unsprung.car.sensing`: realistic sensing (noisy accelerometers, integrated
   velocities) and a lagging actuator;
 - :mod:`~unsprung.car.recorder`: a batch's record of every recorded step, in a temporary file;

@@ -7,7 +7,11 @@ seats each tread on its patch (:meth:`unsprung.car.plant.FullCarPlant.update_pat
 As whole-array numpy this costs more than MuJoCo's own step (up to 8 plan-and-seat passes
 per step with the enveloping tyre, a few dozen numpy calls each, a few microseconds each
 whatever the array size); here it is one call per step for every car of a batch, looping
-over cars and corners.
+over cars and corners. Every control step likewise: the corner state from the sensors
+(:func:`sense_corners`), the forces checked and clipped into ``ctrl``
+(:func:`any_non_finite`, :func:`apply_forces`), the traction control's motor torques
+(:func:`share_torque`, with each tyre's load from :func:`tyre_load_at`, the one formula
+the traces use too) and the record's row (:func:`record_row`).
 
 Why each car is its own loop: a car's numbers then do not depend on the batch around it
 (no reduction spans cars), and a car stops its plan-and-seat passes when its own treads
