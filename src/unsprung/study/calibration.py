@@ -3,7 +3,8 @@
 Both are chosen from passive runs only, against the thesis's nominal rows:
 
 - ``thesis``: each unknown's best level one at a time, combined (docs/study-thesis-gap.md);
-  of the two, the lower passive error E when run, so the default calibration;
+  of the two, the one with the lower passive error E when run (there is no default: a
+  comparison runs uncalibrated unless ``--calibration`` names one);
 - ``joint``: the unknowns fitted together (docs/study-calibration.md;
   ``scripts/calibration_study.py`` writes ``unsprung/data/joint_calibration.json``).
 """
