@@ -2101,6 +2101,14 @@ MUTANTS: list[Mutant] = [
         'if key.startswith("road.") and False:',
         ("tests/test_calibration_refine.py",),
     ),
+    Mutant(
+        "control-step-at-the-physics-rate",
+        "a finer physics step runs the control step (laws, record) at the physics rate",
+        "src/unsprung/car/config.py",
+        "control_every = max(1, round(period / timestep))",
+        "control_every = self.control_every",
+        ("tests/test_tyre_and_stops.py::test_a_finer_step_keeps_the_control_step_in_time",),
+    ),
 ]
 
 

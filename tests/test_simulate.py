@@ -129,9 +129,10 @@ def test_run_cli_bad_input_is_one_line_exit_2(capsys, argv, needle):
     assert needle in err and len(err.strip().splitlines()) == 1
 
 
-def test_run_cli_writes_its_trace_at_the_physics_rate(tmp_path, capsys):
-    """``--trace`` at ``--timestep 0.0005``: a row every 0.5 ms, the interface's columns, and
-    its a_z reaches the run's a_peak, its loads are never negative."""
+def test_run_cli_writes_its_trace_at_the_control_rate(tmp_path, capsys):
+    """``--trace`` at ``--timestep 0.0005``: a row every control step, 1 ms (the finer step
+    refines the physics under the same control step), the interface's columns, and its a_z
+    reaches the run's a_peak, its loads are never negative."""
     path = tmp_path / "trace.csv"
     argv = ["run", "--road", "gerotek_potholes", "--speed", "30", "--timestep", "0.0005"]
     assert main([*argv, "--trace", str(path), "--json"]) == 0
@@ -141,7 +142,7 @@ def test_run_cli_writes_its_trace_at_the_physics_rate(tmp_path, capsys):
               for c in ("fl", "fr", "rl", "rr")]  # fmt: skip
     assert header[:14] == ["t_s", "az_cog_mps2", *wheels]
     data = np.loadtxt(path, delimiter=",", skiprows=1)
-    np.testing.assert_allclose(np.diff(data[:, 0]), 0.0005, rtol=1e-6)
+    np.testing.assert_allclose(np.diff(data[:, 0]), 0.001, rtol=1e-6)
     assert np.abs(data[:, 1]).max() >= kpis["a_peak"] * (1 - 1e-6)
     assert data[:, 2:6].min() >= 0.0
     assert {"stop_hits", "overtravel_max_m", "liftoff_rl"} <= kpis.keys()

@@ -121,6 +121,25 @@ def test_rough_road_kpis_converge_in_the_time_step():
     (fine,) = simulate_batch(road, 60.0, ["passive"], config=SimConfig().at_timestep(2.5e-4))
     for key, tol in (("vdv_v", 5e-3), ("sigma_fz", 5e-3), ("a_peak", 1.5e-2)):
         assert coarse.kpis[key] == pytest.approx(fine.kpis[key], rel=tol), key
+    # the finer physics under the same 1 kHz control step: the same record, row for row
+    assert fine.trace.dt == pytest.approx(1e-3, rel=1e-12)
+    assert fine.trace.t.size == coarse.trace.t.size
+
+
+@pytest.mark.parametrize(
+    ("step", "every"),
+    [(1e-3, (1, 20, 100)), (5e-4, (2, 20, 100)), (2.5e-4, (4, 20, 100)), (2e-3, (1, 10, 50))],
+)
+def test_a_finer_step_keeps_the_control_step_in_time(step, every):
+    """At a finer physics step the control step stays 1 ms (whole physics steps of it), and
+    the driver (every 20 control steps, 50 Hz) and checks (10 Hz) with it; at a coarser one
+    the control runs every physics step and the driver and checks keep their rates in
+    time. A law sampled at the physics rate would hold its force half a step late, an error
+    that halves with the step: the controller's sampling, not the integration."""
+    cfg = SimConfig().at_timestep(step)
+    assert cfg.timestep == step
+    assert (cfg.control_every, cfg.driver_every, cfg.check_every) == every
+    assert cfg.control_dt * cfg.driver_every == pytest.approx(0.02)
 
 
 def test_a_hanging_tread_carries_exactly_nothing_even_as_recorded():

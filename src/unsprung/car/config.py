@@ -60,7 +60,7 @@ class SimConfig:
     actuator_lag_s: float = 0.0  # first-order lag of the suspension actuator, s (0: none)
     sensor_seed: int = 0  # seed of the realistic sensors' bias and noise
     # the rate the laws update their force at, Hz (zero-order hold between); None: every
-    # control step. Sensors, actuator and recording stay at the physics rate.
+    # control step. Sensors, actuator and recording stay at the control rate.
     control_rate_hz: float | None = None
 
     def __post_init__(self):
@@ -93,12 +93,23 @@ class SimConfig:
             )
 
     def at_timestep(self, timestep: float) -> SimConfig:
-        """The same settings at another physics step: the driver, checks and control keep
-        their rates in time (50 Hz, 10 Hz and every physics step by default)."""
-        scale = self.timestep / timestep
+        """The same settings at another physics step: the control step (sensing, the laws,
+        actuation, traction control, the record) keeps its period in time where the new step
+        divides it, so a finer step refines the physics under the same 1 kHz controller; the
+        driver and checks keep theirs (50 Hz and 10 Hz by default) in either case.
+
+        At a coarser step the control runs every physics step. Why the control step keeps
+        its rate: a law sampled at the physics rate holds its force for one step, a delay of
+        half a step that halves with the step, so every controlled KPI carried a first-order
+        error that is the controller's sampling, not the integration (docs/physics.md).
+        """
+        period = self.timestep * self.control_every
+        control_every = max(1, round(period / timestep))
+        scale = period / (timestep * control_every)  # old control steps per new one
         return replace(
             self,
             timestep=timestep,
+            control_every=control_every,
             driver_every=max(1, round(self.driver_every * scale)),
             check_every=max(1, round(self.check_every * scale)),
         )

@@ -130,7 +130,7 @@ def add_sensing_options(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="HZ",
         help="rate the law updates its force at, held between updates (default: every"
-        " physics step, 1 kHz); sensors, actuator and recording stay at the physics rate",
+        " control step, 1 kHz); sensors, actuator and recording stay at the control rate",
     )
 
 
@@ -159,8 +159,8 @@ def sim_config(args: argparse.Namespace, timestep_s: float | None = None):
     """The :class:`~unsprung.car.config.SimConfig` of ``--tyre`` and the sensing options, at
     the physics step ``timestep_s`` (default the model's 1 ms).
 
-    The control rate is set last: it is checked against the step it runs at (a rate must
-    divide the physics rate).
+    The control rate is set last: it is checked against the control step it runs at (a
+    rate must divide the control rate).
     """
     from dataclasses import replace
 

@@ -36,12 +36,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=timestep_s,
         default=1e-3,
         metavar="S",
-        help="physics time step, s (default 0.001; driver and checks keep their rates)",
+        help="physics time step, s (default 0.001; control, driver, checks and the record"
+        " keep their rates where it divides 1 ms)",
     )
     p.add_argument(
         "--trace",
         metavar="FILE.csv",
-        help="write the run's time series at the physics rate (t_s, az_cog_mps2, fz_*_n, "
+        help="write the run's time series at the control rate, 1 kHz (t_s, az_cog_mps2, fz_*_n, "
         "stroke_*_m, fc_*_n per wheel fl fr rl rr, …)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
