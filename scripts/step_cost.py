@@ -100,7 +100,7 @@ def main(argv=None) -> int:
         sides = {args.rev: extract(args.rev, tmp / "rev"), "working tree": ROOT}
         caches = {name: tmp / f"cache{i}" for i, name in enumerate(sides)}
         totals = {name: [] for name in sides}
-        for k in range(-1, args.rounds):  # round 0 fills each side's road cache, untimed
+        for k in range(-1, args.rounds):  # the first (k = -1) fills the road caches, untimed
             for name, tree in sides.items():
                 walls = timed(tree, caches[name], args.timestep if tree == ROOT else None)
                 if k < 0:

@@ -100,8 +100,8 @@ class SimConfig:
 
         At a coarser step the control runs every physics step. Why the control step keeps
         its rate: a law sampled at the physics rate holds its force for one step, a delay of
-        half a step that halves with the step, so every controlled KPI carried a first-order
-        error that is the controller's sampling, not the integration (docs/physics.md).
+        half a step that halves with the step, so a time-step study would count the
+        controller's faster sampling as integration error (docs/physics.md).
         """
         period = self.timestep * self.control_every
         control_every = max(1, round(period / timestep))
