@@ -31,23 +31,21 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: The timed work, run with the revision's own package first on the path.
+#: The timed work, run with the revision's own package first on the path; the scenarios
+#: (``ROADS``, ``SPEEDS``, ``LAWS``) are the working tree's default comparison on both sides.
 CHILD = """
 import json, time
 from unsprung.car.config import SimConfig
 from unsprung.car.simulate import simulate_batch
 from unsprung.road import load_road
-roads = ["gerotek_parallel_corrugations", "gerotek_angled_corrugations",
-         "gerotek_potholes", "gerotek_fatigue"]
-laws = ["passive", "sh", "uns", "frs", "stft"]
 config = None if STEP is None else SimConfig().at_timestep(STEP)
-simulate_batch(load_road("gerotek_potholes").window(0.0, 30.0), 60.0, laws, config=config)
+simulate_batch(load_road(ROADS[0]).window(0.0, 30.0), SPEEDS[-1], LAWS, config=config)
 walls = {}
-for name in roads:
+for name in ROADS:
     road = load_road(name)
-    for speed in (10.0, 60.0):
+    for speed in SPEEDS:
         t = time.perf_counter()
-        runs = simulate_batch(road, speed, laws, config=config)
+        runs = simulate_batch(road, speed, LAWS, config=config)
         walls[f"{name} {speed:g}"] = time.perf_counter() - t
         assert all(r.error is None for r in runs), [str(r.error) for r in runs]
 print(json.dumps(walls))
@@ -70,12 +68,20 @@ def extract(rev: str, into: Path) -> Path:
     return tree
 
 
+def scenarios() -> str:
+    """The default comparison's roads, speeds and laws as the child's first lines."""
+    from unsprung.study.thesis import DEFAULT_CONTROLLERS, DEFAULT_ROADS, DEFAULT_SPEEDS
+
+    roads, speeds, laws = list(DEFAULT_ROADS), list(DEFAULT_SPEEDS), list(DEFAULT_CONTROLLERS)
+    return f"ROADS = {roads!r}\nSPEEDS = {speeds!r}\nLAWS = {laws!r}\n"
+
+
 def timed(tree: Path, cache: Path, step: float | None) -> dict[str, float]:
     env = dict(os.environ, UNSPRUNG_CACHE_DIR=str(cache))
     if tree != ROOT:  # the working tree is the installed package itself
         env["PYTHONPATH"] = str(tree / "src")
     out = subprocess.run(
-        [sys.executable, "-c", f"STEP = {step!r}\n{CHILD}"],
+        [sys.executable, "-c", f"{scenarios()}STEP = {step!r}\n{CHILD}"],
         env=env,
         cwd=tree,
         capture_output=True,
