@@ -16,6 +16,11 @@ prints:
 
     python scripts/timestep_where.py [--road gerotek_fatigue] [--speed 60]
         [--controller passive] [--tyre enveloping] [--steps 1e-3 5e-4 2.5e-4 1.25e-4]
+        [--equal-torque] [--initial-yaw RAD]
+
+``--equal-torque`` shares the drive torque equally over the motors (no traction control);
+``--initial-yaw`` turns the car at its start, a perturbation that tells chaos (the KPIs
+move with it) from a step's error (they do not).
 """
 
 from __future__ import annotations
@@ -37,9 +42,10 @@ WINDOW_S = 0.25
 EVERY_S = 0.5
 
 
-def traces(road: str, speed: float, law: str, tyre: str, steps) -> dict:
-    """Each step's run of the scenario (control step 1 ms at every step)."""
-    base = dataclasses.replace(SimConfig(), tyre=tyre)
+def traces(road: str, speed: float, law: str, steps, **settings) -> dict:
+    """Each step's run of the scenario (control step 1 ms at every step); ``settings`` are
+    :class:`SimConfig` fields."""
+    base = dataclasses.replace(SimConfig(), **settings)
     return {h: simulate(road, speed, law, config=base.at_timestep(h)) for h in steps}
 
 
@@ -104,12 +110,19 @@ def main(argv=None) -> int:
     ap.add_argument("--controller", default="passive")
     ap.add_argument("--tyre", default=SHAPES[0], choices=SHAPES)
     ap.add_argument("--steps", nargs="+", type=float, default=[1e-3, 5e-4, 2.5e-4, 1.25e-4])
+    ap.add_argument("--equal-torque", action="store_true", help="no traction control")
+    ap.add_argument("--initial-yaw", type=float, default=0.0, metavar="RAD")
     args = ap.parse_args(argv)
     steps = sorted(args.steps, reverse=True)
     if len(steps) < 2:
         ap.error("--steps: give at least two")
-    runs = traces(args.road, args.speed, args.controller, args.tyre, steps)
-    print(f"{args.road} {args.speed:g} km/h {args.controller}, {args.tyre} tyre")
+    runs = traces(
+        args.road, args.speed, args.controller, steps, tyre=args.tyre,
+        traction_control=not args.equal_torque, initial_yaw_rad=args.initial_yaw,
+    )  # fmt: skip
+    torque = "torque split equally" if args.equal_torque else "traction control"
+    print(f"{args.road} {args.speed:g} km/h {args.controller}, {args.tyre} tyre, {torque},"
+          f" initial yaw {args.initial_yaw:g} rad")  # fmt: skip
     for h in steps:
         k = runs[h].kpis
         print(f"  {h * 1e3:6.3f} ms: VDV_v {k['vdv_v']:.5f}  VDV_ms {k['vdv_ms']:.6f}"
