@@ -6,9 +6,10 @@ and 0.125 ms; the control step stays 1 ms, so the records share one time grid), 
 prints:
 
 - each step's KPIs (VDV_v, VDV_ms, σ_Fz, a_peak);
-- the windows of the scored section (0.25 s) whose share of VDV_v⁴ (the Wv-weighted CoG
-  acceleration to the fourth, integrated) changes most from step to step, with the wheels'
-  least tyre load and largest compression in each, which tells a landing or a stop hit;
+- the windows of the scored section (0.25 s; 2 s with ``--dose vdv_ms``) whose share of
+  VDV_v⁴ (the Wv-weighted CoG acceleration to the fourth, integrated; Wms for VDV_ms)
+  changes most from step to step, with the wheels' least tyre load and largest compression
+  in each, which tells a landing or a stop hit;
 - every 0.5 s, how far apart the runs of successive steps are in the car's forward
   position, its height and the largest stroke of the four corners: differences that halve
   with the step are a first-order error, ones that do not shrink show the runs leaving
@@ -16,7 +17,7 @@ prints:
 
     python scripts/timestep_where.py [--road gerotek_fatigue] [--speed 60]
         [--controller passive] [--tyre enveloping] [--steps 1e-3 5e-4 2.5e-4 1.25e-4]
-        [--equal-torque] [--initial-yaw RAD]
+        [--equal-torque] [--initial-yaw RAD] [--dose vdv_v|vdv_ms]
 
 ``--equal-torque`` shares the drive torque equally over the motors (no traction control);
 ``--initial-yaw`` turns the car at its start, a perturbation that tells chaos (the KPIs
@@ -36,8 +37,9 @@ from unsprung.car.simulate import simulate
 from unsprung.car.tyre import SHAPES
 from unsprung.metrics.weighting import apply_weighting
 
-#: Width of the windows the VDV⁴ changes are summed over, s.
-WINDOW_S = 0.25
+#: Per dose: the weighting of the CoG acceleration and the width of the windows its VDV⁴
+#: changes are summed over, s (motion sickness is a dose of 0.1–0.5 Hz: wider windows).
+DOSES = {"vdv_v": ("wv", 0.25), "vdv_ms": ("wms", 2.0)}
 #: Spacing of the printed state differences, s.
 EVERY_S = 0.5
 
@@ -49,36 +51,38 @@ def traces(road: str, speed: float, law: str, steps, **settings) -> dict:
     return {h: simulate(road, speed, law, config=base.at_timestep(h)) for h in steps}
 
 
-def window_changes(runs: dict, steps) -> list[str]:
-    """The windows whose VDV_v⁴ share moves most between steps, largest first."""
+def window_changes(runs: dict, steps, dose_name: str = "vdv_v") -> list[str]:
+    """The windows whose VDV⁴ share (of ``dose_name``) moves most between steps, largest
+    first."""
+    weighting, window = DOSES[dose_name]
     tr = {h: runs[h].trace for h in steps}
     fine = tr[steps[-1]]
     sl = fine.scored
     t = fine.t[sl]
     dt = fine.dt
-    dose = {h: apply_weighting(tr[h].a_z[sl], 1.0 / dt, "wv") ** 4 * dt for h in steps}
+    dose = {h: apply_weighting(tr[h].a_z[sl], 1.0 / dt, weighting) ** 4 * dt for h in steps}
     n = min(d.size for d in dose.values())
-    edges = np.arange(t[0], t[n - 1], WINDOW_S)
+    edges = np.arange(t[0], t[n - 1], window)
     rows = []
     for w0 in edges:
-        m = (t[:n] >= w0) & (t[:n] < w0 + WINDOW_S)
+        m = (t[:n] >= w0) & (t[:n] < w0 + window)
         share = [float(dose[h][:n][m].sum()) for h in steps]
         moves = np.diff(share)
         fz = fine.f_z[sl][:n][m]
         compression = -fine.stroke[sl][:n][m]
         rows.append((float(np.abs(moves).sum()), w0, share, moves, fz.min(0), compression.max(0)))
     rows.sort(key=lambda r: -r[0])
-    head = "VDV_v^4 per window (m^4/s^7) at " + ", ".join(f"{h * 1e3:g} ms" for h in steps)
+    head = f"{dose_name}^4 per window (m^4/s^7) at " + ", ".join(f"{h * 1e3:g} ms" for h in steps)
     lines = [head]
     for _, w0, share, moves, fz_min, comp in rows[:8]:
         lines.append(
-            f"  t {w0:6.2f}-{w0 + WINDOW_S:.2f} s: " + " ".join(f"{v:9.2f}" for v in share)
-            + "  moves " + " ".join(f"{v:+8.2f}" for v in moves)
+            f"  t {w0:6.2f}-{w0 + window:.2f} s: " + " ".join(f"{v:9.4g}" for v in share)
+            + "  moves " + " ".join(f"{v:+9.3g}" for v in moves)
             + "  least F_z (N) " + " ".join(f"{v:6.0f}" for v in fz_min)
             + "  most compression (mm) " + " ".join(f"{1e3 * v:6.1f}" for v in comp)
         )  # fmt: skip
     total = [float(dose[h][:n].sum()) for h in steps]
-    lines.append("  whole scored section: " + " ".join(f"{v:9.1f}" for v in total))
+    lines.append("  whole scored section: " + " ".join(f"{v:9.5g}" for v in total))
     return lines
 
 
@@ -112,6 +116,7 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", nargs="+", type=float, default=[1e-3, 5e-4, 2.5e-4, 1.25e-4])
     ap.add_argument("--equal-torque", action="store_true", help="no traction control")
     ap.add_argument("--initial-yaw", type=float, default=0.0, metavar="RAD")
+    ap.add_argument("--dose", default="vdv_v", choices=list(DOSES), help="which VDV's windows")
     args = ap.parse_args(argv)
     steps = sorted(args.steps, reverse=True)
     if len(steps) < 2:
@@ -127,7 +132,7 @@ def main(argv=None) -> int:
         k = runs[h].kpis
         print(f"  {h * 1e3:6.3f} ms: VDV_v {k['vdv_v']:.5f}  VDV_ms {k['vdv_ms']:.6f}"
               f"  sigma_Fz {k['sigma_fz']:.5f}  a_peak {k['a_peak']:.4f}")  # fmt: skip
-    print("\n".join(window_changes(runs, steps)))
+    print("\n".join(window_changes(runs, steps, args.dose)))
     print("\n".join(state_gaps(runs, steps)))
     return 0
 
