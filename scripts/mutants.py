@@ -1281,6 +1281,14 @@ MUTANTS: list[Mutant] = [
         ("tests/test_road_spec.py",),
     ),
     Mutant(
+        "road-index-unbounded-below",
+        "a road may state any positive road index (a subnormal one gives NaN heights)",
+        "src/unsprung/road/spec.py",
+        'n = t.number("n", minimum=ROUGHNESS_MIN_N, maximum=6.0)',
+        'n = t.number("n", positive=True, maximum=6.0)',
+        ("tests/test_road_spec.py",),
+    ),
+    Mutant(
         "f-c-rms-not-squared",
         "the RMS control force is the mean force",
         "src/unsprung/car/trace.py",

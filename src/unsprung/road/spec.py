@@ -37,6 +37,11 @@ ISO8608_G0_M3 = {
 ISO8608_PHI0_CPM = 0.1
 #: The largest roughness coefficient a road may state, m³ (``_roughness``).
 ROUGHNESS_MAX_M3 = 1.0
+#: The least road index a road may state (``_roughness``). The lateral weights of the
+#: synthesis take an incomplete beta function of n/2, which a subnormal n underflows (a
+#: fuzzed n = 2.2e-308 gave NaN heights); below 1e-3 the spectrum φ^-n is flat to 1.1 %
+#: over five decades of φ, so no road shape is lost (the bundled roads: 1.6–2.9).
+ROUGHNESS_MIN_N = 1e-3
 #: ISO 8608 waviness: G(φ) = G(φ0)·(φ/φ0)^-2.
 ISO8608_N = 2.0
 
@@ -299,7 +304,7 @@ def _roughness(t: _Table, nyquist_cpm: float) -> Roughness:
     # at most 1 m³: 1500 × the top of ISO 8608's class H (6.6e-4 m³ at n = 2), and far
     # below where the synthesised heights would overflow (a fuzzed 9e74 gave inf)
     A = t.number("A_m3", positive=True, maximum=ROUGHNESS_MAX_M3)
-    n = t.number("n", positive=True, maximum=6.0)
+    n = t.number("n", minimum=ROUGHNESS_MIN_N, maximum=6.0)
     band = _band(t, nyquist_cpm)
     fit_to = t.string("fit_to", "layer", choices=("layer", "profile"))
     t.finish()
