@@ -107,8 +107,8 @@ CASES = [
     ("negative_a", "A_m3 = 2.0e-6", "A_m3 = -1e-6", ["'surface.roughness.A_m3'", "-1e-06"]),
     # so rough the synthesised heights would overflow to inf (found by the fuzzer)
     ("huge_a", "A_m3 = 2.0e-6", "A_m3 = 9.1e74", ["'surface.roughness.A_m3'", "9.1e+74"]),
-    # a subnormal road index gave NaN heights (the lateral weights' beta function underflows;
-    # found by the fuzzer)
+    # the least normal double as road index gave NaN heights (the lateral weights' beta
+    # function of n/2 underflows; found by the fuzzer)
     ("tiny_n", "n = 2.0", "n = 2.2250738585072014e-308", ["'surface.roughness.n'", "2.22507e-308"]),
     ("zero_n", "n = 2.0", "n = 0.0", ["'surface.roughness.n'", "≥ 0.001", "got 0"]),
     (

@@ -38,9 +38,10 @@ ISO8608_PHI0_CPM = 0.1
 #: The largest roughness coefficient a road may state, m³ (``_roughness``).
 ROUGHNESS_MAX_M3 = 1.0
 #: The least road index a road may state (``_roughness``). The lateral weights of the
-#: synthesis take an incomplete beta function of n/2, which a subnormal n underflows (a
-#: fuzzed n = 2.2e-308 gave NaN heights); below 1e-3 the spectrum φ^-n is flat to 1.1 %
-#: over five decades of φ, so no road shape is lost (the bundled roads: 1.6–2.9).
+#: synthesis take an incomplete beta function of n/2, which underflows once n/2 is
+#: subnormal (a fuzzed n = 2.2e-308, the least normal double, gave NaN heights). Below
+#: 1e-3 the spectrum φ^-n is flat to 1.1 % over five decades of φ, so no road shape is
+#: lost (the bundled roads: 1.6–2.9).
 ROUGHNESS_MIN_N = 1e-3
 #: ISO 8608 waviness: G(φ) = G(φ0)·(φ/φ0)^-2.
 ISO8608_N = 2.0
