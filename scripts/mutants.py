@@ -1282,7 +1282,7 @@ MUTANTS: list[Mutant] = [
     ),
     Mutant(
         "road-index-unbounded-below",
-        "a road may state any positive road index (a subnormal one gives NaN heights)",
+        "a road may state any positive road index (n = 2.2e-308 gives NaN heights)",
         "src/unsprung/road/spec.py",
         'n = t.number("n", minimum=ROUGHNESS_MIN_N, maximum=6.0)',
         'n = t.number("n", positive=True, maximum=6.0)',
