@@ -79,10 +79,12 @@
 -->
 <mujoco model="iwm_car">
   <compiler angle="radian" autolimits="true"/>
-  <!-- RK4: the KPIs at the 1 ms step are within 0.5 % of their limit as the step shrinks
-       (scripts/timestep_convergence.py, docs/physics.md); the first-order implicitfast was
-       off by up to 1.8 % (VDV_v) and 6 % (a_peak) on the rough roads at 60 km/h -->
-  <option timestep="0.001" integrator="RK4" gravity="0 0 -9.81">
+  <!-- RK4 at 0.5 ms (the simulator's default step; it controls every 1 ms): the KPIs are
+       within their tolerance of the limit as the step shrinks on all 16 runs of
+       scripts/timestep_convergence.py, against 60 of 64 run-KPIs at 1 ms (docs/physics.md);
+       the first-order implicitfast was off by up to 1.8 % (VDV_v) and 6 % (a_peak) on the
+       rough roads at 60 km/h at 1 ms -->
+  <option timestep="0.0005" integrator="RK4" gravity="0 0 -9.81">
     <!-- no warm start: the patches and treads move between steps, so the last step's
          accelerations are a poor first guess; from zero the Newton solver converges to the
          same tolerance in fewer iterations on rough roads (1.3 against 2.0 at 60 km/h,
@@ -121,7 +123,7 @@
     </default>
     <default class="probe">
       <geom type="sphere" size="0.02" contype="0" conaffinity="0" condim="3" group="3"
-            priority="1" friction="1.0 0.005 0.0001" solref="0.002 1"
+            priority="1" friction="1.0 0.005 0.0001" solref="0.008 1"
             solimp="0.99 0.999 0.001 0.5 2" rgba="1 0.5 0 1"/>
     </default>
     <default class="patch">
@@ -252,15 +254,20 @@
   </worldbody>
 
   <contact>
-    <!-- the same contact as the probe class: stiff (solref 2 ms), Coulomb friction 1.0 -->
+    <!-- the same contact as the probe class: solref 8 ms, Coulomb friction 1.0. With 2 ms
+         (MuJoCo's least at a 1 ms step) fatigue's violent landings at 60 km/h did not
+         converge as the step shrank; with 8 ms they do. The tread pressed by its tyre
+         spring sinks into its patch, 0.44 mm (rear) and 0.53 mm (front) at the static load
+         (0.04 and 0.07 mm with 2 ms), and about it the contact adds 1.8 % and 1.0 % to the
+         tyre's compliance (0.4 % with 2 ms; docs/physics.md, "Integrator and time step") -->
     <pair name="fl_contact" geom1="fl_probe" geom2="fl_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
-          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+          solref="0.008 1" solimp="0.99 0.999 0.001 0.5 2"/>
     <pair name="fr_contact" geom1="fr_probe" geom2="fr_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
-          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+          solref="0.008 1" solimp="0.99 0.999 0.001 0.5 2"/>
     <pair name="rl_contact" geom1="rl_probe" geom2="rl_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
-          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+          solref="0.008 1" solimp="0.99 0.999 0.001 0.5 2"/>
     <pair name="rr_contact" geom1="rr_probe" geom2="rr_patch" condim="3" friction="1 1 0.005 0.0001 0.0001"
-          solref="0.002 1" solimp="0.99 0.999 0.001 0.5 2"/>
+          solref="0.008 1" solimp="0.99 0.999 0.001 0.5 2"/>
   </contact>
 
   <tendon>

@@ -6,7 +6,7 @@ at 50 m) on spheres of the wheel radius against the raw road heightfield (``cont
 "full-radius"``, MuJoCo's own collision), at a 0.25 ms step — at 1 ms it is not converged:
 it differs from itself at 0.25 ms by 1.1–1.8 mm RMS, so it could not referee a 1 mm bound.
 It costs about 160 s, which is why the suite reads it from this file. The file holds the
-chassis x (m) and the four wheel centres' z (m) every 1 ms (every fourth step), float32,
+chassis x (m) and the four wheel centres' z (m) every 1 ms (the control step), float32,
 the window, speed and settling time the test drives its own car with, and what made it.
 Regenerate it when the car, the road or MuJoCo changes::
 
@@ -35,9 +35,9 @@ SETTLE_S = 1.0
 
 
 def reference_config() -> SimConfig:
-    """The full-radius reference's settings: the 0.25 ms step, the driver and the checks at
-    the same rates in time as at the default 1 ms."""
-    return SimConfig(settle_s=SETTLE_S, timestep=STEP_S, driver_every=40, check_every=400)
+    """The full-radius reference's settings: the 0.25 ms step under the default 1 ms control
+    step, the driver and the checks at their default rates in time."""
+    return SimConfig(settle_s=SETTLE_S).at_timestep(STEP_S)
 
 
 def main() -> int:
@@ -46,7 +46,7 @@ def main() -> int:
                              contact="full-radius")  # fmt: skip
     if not full.ok:
         raise SystemExit(f"the reference run failed: {full.error}")
-    keep = slice(None, None, round(1e-3 / STEP_S))
+    keep = slice(None, None, max(1, round(1e-3 / full.trace.dt)))  # a row every 1 ms
     OUT.parent.mkdir(parents=True, exist_ok=True)
     tmp = OUT.with_suffix(".tmp.npz")
     np.savez_compressed(

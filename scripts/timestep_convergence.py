@@ -1,19 +1,19 @@
 """KPIs converged in the time step: the default step against a Richardson-extrapolated limit.
 
 Runs the default comparison's eight scenarios (four Gerotek roads at 10 and 60 km/h) with
-passive and UNS at the default physics step and at two finer ones (default 1, 0.5 and 0.25
-ms; the driver, checks and control keep their rates in time), and prints per run and KPI the
-value at each step, the observed order of convergence ``p = log2(|f1 − f2| / |f2 − f3|)``
-from the three, the limit extrapolated from the two finest ``f* = f3 + (f3 − f2) / (2^p − 1)``
-and the default step's error ``(f1 − f*) / f*``. Where the three do not show an order (the
-two increments differ in sign, or one is zero to the digits a KPI has) the extrapolation
-takes p = 1, the most cautious a first-order scheme allows.
+passive and UNS at the default physics step and at two finer ones (default 0.5, 0.25 and
+0.125 ms; the driver, checks and the 1 ms control step keep their rates in time), and prints
+per run and KPI the value at each step, the observed order of convergence ``p = log2(|f1 −
+f2| / |f2 − f3|)`` from the three, the limit extrapolated from the two finest ``f* = f3 +
+(f3 − f2) / (2^p − 1)`` and the default step's error ``(f1 − f*) / f*``. Where the three do
+not show an order (the two increments differ in sign, or one is zero to the digits a KPI
+has) the extrapolation takes p = 1, the most cautious a first-order scheme allows.
 
 Tolerances: VDV_v, VDV_ms and σ_Fz within 0.5 %, a_peak within 1.5 % (a single sample, the
 largest of the run, so it moves with where a step falls on the peak). Exits 1 if any run's
 error exceeds its tolerance.
 
-    python scripts/timestep_convergence.py [--steps 1e-3 5e-4 2.5e-4] [--controllers …]
+    python scripts/timestep_convergence.py [--steps 5e-4 2.5e-4 1.25e-4] [--controllers …]
         [--roads …] [--speeds …] [--jobs N]
 """
 
@@ -101,7 +101,7 @@ def table(rows: dict[float, dict], steps) -> tuple[list[str], int]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
-        "--steps", nargs=3, type=float, default=[1e-3, 5e-4, 2.5e-4], metavar="S",
+        "--steps", nargs=3, type=float, default=[5e-4, 2.5e-4, 1.25e-4], metavar="S",
         help="the default step and two finer ones, each half the one before",
     )  # fmt: skip
     ap.add_argument("--roads", nargs="+", default=list(DEFAULT_ROADS))

@@ -239,9 +239,10 @@ def fatigue_trace(tmp_path_factory):
 
 def test_a_run_trace_scores_as_the_run_did(fatigue_trace, tmp_path, capsys):
     # run --trace's own file, read back by metrics: the time column t_s is found by itself,
-    # --scored keeps the rows run scored, and the thesis's metrics come out as run printed
-    # them (both from the same single-precision a_z; the trace keeps 9 digits). Without
-    # --scored the lead-in and run-out are scored too and VDV_ms moves by far more.
+    # --scored scores the rows run scored, the weightings run in over the rows before, and
+    # the thesis's metrics come out as run printed them (both from the same single-precision
+    # a_z; the trace keeps 9 digits). Without --scored the lead-in and run-out are scored
+    # too and VDV_ms moves by far more.
     trace, ran, err = fatigue_trace
     # SH at 60 km/h on fatigue has its rear wheels in the air over 40 % of the time: a
     # major doubt, in the JSON and as one warning line on stderr (stdout stays one object)
@@ -263,6 +264,28 @@ def test_a_run_trace_scores_as_the_run_did(fatigue_trace, tmp_path, capsys):
     assert "'scored'" in capsys.readouterr().err
 
 
+def test_a_scored_record_keeps_its_run_in_and_names_its_scored_rows(tmp_path):
+    # 4 s at 1 kHz, rows 1000–3499 scored: the record holds every row (the weightings'
+    # run-in), its scored slice those 2500, and its duration is theirs; scored rows shorter
+    # than the 2 s the weighting needs are refused, naming the column
+    from unsprung.errors import InputError
+    from unsprung.metrics.records import read_record
+
+    def write(first, last):
+        rows = "".join(f"{k / 1000},{np.sin(k / 100)},{int(first <= k <= last)}\n"
+                       for k in range(4000))  # fmt: skip
+        path = tmp_path / f"trace_{first}_{last}.csv"
+        path.write_text("t_s,a,scored\n" + rows)
+        return path
+
+    record = read_record(write(1000, 3499), scored=True)
+    assert record.values.size == 4000 and record.scored == slice(1000, 3500)
+    assert record.duration_s == 2.5
+    assert read_record(write(1000, 3499)).duration_s == 4.0  # unscored: all of it
+    with pytest.raises(InputError, match=r"column 'scored': the scored rows are 1.5 s long"):
+        read_record(write(1000, 2499), scored=True)
+
+
 def test_a_run_agrees_with_quantities_computed_here_from_its_inputs(fatigue_trace):
     # The run checked against what this test computes from the road file, the commanded
     # speed and Table 2.2 alone (not from the code under test): a slip in the time base
@@ -275,14 +298,14 @@ def test_a_run_agrees_with_quantities_computed_here_from_its_inputs(fatigue_trac
     length_m = road["length_m"]  # the scored section, 160 m
     wheelbase_m, mass_kg, a_m, b_m, g = 2.800, 1619.96, 1.075, 1.725, 9.81  # Table 2.2; MJCF g
     v_cmd = 60.0 / 3.6
-    dt = 1e-3  # run's default physics step, recorded every step
+    dt = 1e-3  # the record's step: a row every 1 ms control step (two physics steps)
     names = trace.read_text().splitlines()[0].split(",")
     data = np.loadtxt(trace, delimiter=",", skiprows=1)
     col = {n: data[:, i] for i, n in enumerate(names)}
     scored = col["scored"] == 1.0
     rows = np.flatnonzero(scored)
     assert np.all(np.diff(rows) == 1)  # one stretch
-    # the time base: a row per physics step, and the scored time is its rows' count × dt
+    # the time base: a row per control step, and the scored time is its rows' count × dt
     np.testing.assert_allclose(np.diff(col["t_s"]), dt, atol=2e-7)  # 9 digits of t ≤ 100 s
     assert ran["sim_time_s"] == pytest.approx(rows.size * dt, abs=1e-9)
     # distance: from the front axle entering the section to the rear axle leaving it, the

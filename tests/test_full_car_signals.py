@@ -98,8 +98,13 @@ def test_tyre_loads_balance_the_car_by_newtons_second_law(passive_run):
     of the dynamic load's RMS, which a tyre load scaled by even 5 % exceeds.
     """
     tr, info = passive_run.trace, passive_run.info
-    load = (tr.f_z - info.f_z0).sum(axis=1)[:-1]
-    # accelerations are one step old: row k + 1 holds the acceleration of row k
+    load = (tr.f_z - info.f_z0).sum(axis=1)
+    # accelerations are one physics step old: row k + 1 holds the accelerations at
+    # t_(k+1) − acc_age_s, where the load is interpolated between rows k and k + 1 (the
+    # midpoint at the default 0.5 ms step under a 1 ms record: second order in the step)
+    share = tr.acc_age_s / tr.dt
+    assert 0.0 < share <= 1.0
+    load = load[1:] - share * (load[1:] - load[:-1])
     inertia = info.sprung_mass * tr.a_z[1:] + (info.m_u * tr.zu_ddot[1:]).sum(axis=1)
     sl = tr.scored
     rms_load = np.sqrt(np.mean(load[sl] ** 2))
@@ -154,12 +159,17 @@ def test_each_tyre_load_is_the_contact_force_on_its_wheel():
     The car rests on its own flat ground in plain MuJoCo. The tread below the tyre spring
     (1 kg) is held by a stiff contact, so the two differ by 1 kg times its acceleration:
     well under 2 % of the dynamic load, which is several hundred N here. Stepped with
-    MuJoCo's implicit integrator: in plain MuJoCo, RK4 (the car's) lets the 1 kg tread ring
-    on its contact at several hundred hertz, which the car never sees, since its treads are
-    seated on their patches every step (FullCarPlant._seat_treads).
+    MuJoCo's implicit integrator at 1 ms, and the contacts at 2 ms: in plain MuJoCo, RK4
+    (the car's) lets the 1 kg tread ring on its contact at several hundred hertz, and the
+    model's softer 8 ms contact lets the kicked treads hop off the ground (the gap 26 % of
+    the dynamic load on the front left, measured), neither of which the car sees, since its
+    treads are seated on their patches every step (FullCarPlant.update_patches). The formula
+    is the tyre spring's and does not depend on the contact.
     """
     model, info = build_car()
     model.opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    model.opt.timestep = 1e-3
+    model.pair_solref[:, 0] = 0.002
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     for _ in range(2000):  # settle 2 s
@@ -270,21 +280,23 @@ def test_the_seats_accelerometers_are_the_rigid_bodys_kinematics(passive_run):
         rms = np.sqrt(np.mean(expected**2))
         assert rms > 0.3  # the potholes move the seats
         assert np.sqrt(np.mean((got - expected) ** 2)) < 0.04 * rms, k
-    # and the KPIs score them: the driver's z aw is the Wk-weighted RMS of that signal
+    # and the KPIs score them: the driver's z aw is the Wk-weighted RMS of that signal over
+    # the scored rows, the weighting run over the whole record from rest
     from unsprung.metrics.kpi import aw
     from unsprung.metrics.weighting import apply_weighting
 
     fs = 1.0 / tr.dt
-    z_w = apply_weighting(tr.seat_acc[sl, 0, 2], fs, "wk")
+    z_w = apply_weighting(tr.seat_acc[:, 0, 2], fs, "wk")[sl]
     assert passive_run.kpis["seat_driver_z_aw"] == pytest.approx(float(aw(z_w)), rel=1e-9)
     # pitch is the rotation about y, the body rate's second component, weighted by We
-    pitch_w = apply_weighting(alpha[:, 1], fs, "we")
+    pitch_w = apply_weighting(np.gradient(tr.body_rate[:, 1], tr.dt), fs, "we")[sl]
     assert passive_run.kpis["seat_rear_pitch_aw"] == pytest.approx(float(aw(pitch_w)), rel=1e-9)
     # the driver's absorbed power and the rear seat's shock dose are of the same signals
+    # (ISO 2631-5 of the scored rows alone: its day is the record repeated)
     from unsprung.metrics.absorbed_power import absorbed_power_vertical
     from unsprung.metrics.iso2631_5 import shock_dose
 
-    power = absorbed_power_vertical(tr.seat_acc[sl, 0, 2], fs)
+    power = absorbed_power_vertical(tr.seat_acc[:, 0, 2], fs, scored=sl)
     assert passive_run.kpis["seat_driver_absorbed_power"] == pytest.approx(power, rel=1e-9)
     rear = shock_dose({a: tr.seat_acc[sl, 1, i] for i, a in enumerate("xyz")}, fs, about_rest=True)
     assert passive_run.kpis["seat_rear_sed_8h"] == pytest.approx(rear.s_ed, rel=1e-9)

@@ -79,6 +79,20 @@ def test_three_axes_and_their_totals_from_the_tables():
     assert seat.total_vdv == pytest.approx(sum(v**4 for v in k_vdv) ** 0.25, rel=1e-12)
 
 
+def test_a_seat_is_weighted_over_its_whole_record_and_scored_over_its_rows():
+    # 1 Hz, 1 m/s² in x (Wd 1.011 in Table 3) for 30 s, the last 10 s scored: the weighting
+    # runs in for 20 s (the 0.4 Hz high-pass settles in a few), so the scored rows hold the
+    # steady sine, W·A/√2 (the table's three digits: 0.5 %). The scored duration is theirs.
+    # Weighted from the scored rows alone, the start-up transient would be in the RMS.
+    x = _sine(1.0, 1.0, seconds=30.0)
+    seat = seat_vibration({"x": x}, FS, scored=slice(int(20 * FS), None))
+    assert seat.duration_s == pytest.approx(10.0, abs=1e-12)
+    assert seat.axes["x"].aw == pytest.approx(1.011 / math.sqrt(2), rel=0.005)
+    assert seat.axes["x"].vdv == pytest.approx(1.011 * (3 * 10 / 8) ** 0.25, rel=0.005)
+    with pytest.raises(InputError, match="scored rows are empty"):
+        seat_vibration({"x": x}, FS, scored=slice(x.size, None))
+
+
 def test_a_burst_is_caught_by_the_running_rms_and_the_method_says_so():
     # 2 s of 5 Hz at 1 m/s² (Wk 1.039) in 30 s of stillness: the 1 s running RMS inside the
     # burst is the sine's, 1.039/√2; the record's RMS is √(2/30) of that, so MTVV/aw = √15

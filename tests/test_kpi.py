@@ -148,6 +148,25 @@ def test_ride_comfort_doses_of_a_slow_sine_use_the_motion_sickness_weighting():
     assert out["msdv"] == pytest.approx(amp * w * (T / 2) ** 0.5, rel=0.01)
 
 
+def test_ride_comfort_weights_the_whole_record_and_scores_only_its_rows():
+    """A 0.2 Hz sine run in for 101¼ periods (506 s, Wms settles to 1e-6 in 32 s), then 10
+    periods scored from a crest: VDV_ms, MSDV and the peak are the steady sine's closed
+    forms (measured within 2e-8). Weighted from the scored rows alone, the filter would
+    read the crest as a jump from zero and ring: 2.1 % and 3.2 % low. A spike in the run-in
+    is not the scored record's peak."""
+    amp, f, fs = 0.5, 0.2, 100.0
+    n_in, n_scored = int(round(101.25 / f * fs)), int(round(10 / f * fs))
+    t = np.arange(n_in + n_scored) / fs
+    x = amp * np.sin(2 * np.pi * f * t)
+    x[n_in // 2] = 20.0  # in the run-in, long before the scored rows
+    scored, T = slice(n_in, None), n_scored / fs
+    out = ride_comfort(x, fs, scored=scored)
+    w = WMS.magnitude(f)
+    assert out["vdv_ms"] == pytest.approx(amp * w * (3 * T / 8) ** 0.25, rel=1e-4)
+    assert out["msdv"] == pytest.approx(amp * w * (T / 2) ** 0.5, rel=1e-4)
+    assert out["a_peak"] == pytest.approx(amp, rel=1e-9)  # a crest falls on a sample
+
+
 def test_iso_family_weights_by_the_exact_wk_and_wf():
     """Tones where the exact ISO filters and the Zuo–Nayfeh fits differ by about 10 %.
 

@@ -57,6 +57,21 @@ def test_absorbed_power_of_a_sine_is_its_closed_form(f_hz):
     assert got == pytest.approx(expected, rel=5e-3)
 
 
+def test_absorbed_power_of_the_scored_rows_has_the_filter_run_in():
+    # 4 Hz for 40 s, the last 20 s scored, ten times as strong for the first 10 s: the
+    # filter has run in for 10 s at the sine's own amplitude before them (slowest pole
+    # −12 rad/s: e^-120), so the mean is the steady sine's to 1e-6 (the 0.5 % of the
+    # whole-record test above was the start from rest); a mean that took in the run-in
+    # would be tens of times too large
+    fs = 1000.0
+    t = np.arange(int(40 * fs)) / fs
+    a = np.sin(2 * math.pi * 4.0 * t)
+    a[: int(10 * fs)] *= 10.0
+    expected = abs(_h_absorbed(4.0)) ** 2 / 0.3048**2 / 2
+    got = absorbed_power_vertical(a, fs, scored=slice(int(20 * fs), None))
+    assert got == pytest.approx(expected, rel=1e-6)
+
+
 def test_absorbed_power_peaks_at_the_bodys_vertical_resonance():
     # Lee & Pradko: the seated body absorbs most between 4 and 5 Hz
     f = np.linspace(0.5, 30.0, 600)

@@ -45,12 +45,20 @@ def test_statics_of_table_2_2(vehicle):
         tyre = model.joint(f"{c}_tyre")
         compression = data.qpos[tyre.qposadr[0]] - model.qpos_spring[tyre.qposadr[0]]
         spring_load = loads[i] - info.m_below[i] * G  # the tread and wheel sit below it
-        # static tyre deflection F_z0 / k_t (1 %: the contact itself sinks ~0.06 mm, 0.4 %)
+        # static tyre deflection F_z0 / k_t (1 %: 2 s of settling)
         assert compression == pytest.approx(spring_load / info.k_t[i], rel=0.01)
         stroke = data.qpos[model.joint(f"{c}_susp").qposadr[0]]
         assert abs(stroke) < 1e-4  # suspension at its static design position
-    # design ride height: the sprung CoG 0.55 m above the road (less the contact's sink)
-    assert data.qpos[2] == pytest.approx(info.cog_height, abs=2e-4)
+    # design ride height: the sprung CoG 0.55 m above the road, less the treads' sink into
+    # their patches (the contact's own depth under the tyre load: about 0.5 mm with the 8 ms
+    # contact, docs/physics.md; the simulator's seating keeps its treads within micrometres
+    # of the surface), the CoG 1.725 m ahead of the rear axle of 2.8 m
+    depth = {model.geom(con.geom1).name[:2]: -con.dist for con in data.contact}
+    sink = np.array([depth[c] for c in CORNERS])
+    assert np.all((sink > 2e-4) & (sink < 1e-3)), sink
+    front, rear = sink[:2].mean(), sink[2:].mean()
+    drop = rear + (front - rear) * 1.725 / 2.8
+    assert data.qpos[2] == pytest.approx(info.cog_height - drop, abs=2e-4)
 
 
 def test_file_literals_match_the_derived_numbers():
@@ -153,7 +161,7 @@ def _heave_amplitudes(f_hz, controllers):
         t1 = t_front_in + 40.0 / speed
         periods = int((t1 - t0) * f_hz)
         sel = (tr.t >= t0) & (tr.t < t0 + periods / f_hz)
-        t = tr.t[sel] - tr.dt  # accelerations are one step old
+        t = tr.t[sel] - tr.acc_age_s  # accelerations are one physics step old
         basis = np.column_stack(
             [np.sin(2 * np.pi * f_hz * t), np.cos(2 * np.pi * f_hz * t), np.ones_like(t)]
         )

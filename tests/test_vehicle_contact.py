@@ -19,7 +19,7 @@ def pothole_runs():
     # road heightfield, MuJoCo's own collision — runs at a 0.25 ms step (at 1 ms it is not
     # converged, so it could not referee a 1 mm bound) and costs about 160 s, so it is read
     # from tests/data, written by scripts/make_contact_reference.py (its docstring: when to
-    # write it again). Our car runs here, at its default 1 ms.
+    # write it again). Our car runs here, at its default 0.5 ms step.
     with np.load(REFERENCE) as ref:  # the run's settings are the reference's own
         full = {k: ref[k].astype(float) for k in ("x", "wheel_z", "window", "speed_kmh")}
         settle_s = float(ref["settle_s"])

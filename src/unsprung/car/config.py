@@ -16,14 +16,24 @@ from unsprung.errors import InputError
 
 #: The highest driving speed a run accepts, km/h.
 MAX_SPEED_KMH = 200.0
+#: The default physics step, s (:class:`SimConfig`).
+DEFAULT_TIMESTEP_S = 5e-4
 
 
 @dataclass(frozen=True)
 class SimConfig:
-    """Settings of a full-car run (SI units; speeds in km/h only at the CLI)."""
+    """Settings of a full-car run (SI units; speeds in km/h only at the CLI).
 
-    timestep: float = 1e-3
-    control_every: int = 1
+    The control step is ``timestep × control_every`` (1 ms by default); to change the
+    physics step under the same control step, use :meth:`at_timestep`.
+    """
+
+    # physics step 0.5 ms under a 1 ms control step: the largest step that divides the
+    # control step with every KPI of the 16 convergence runs within its tolerance of the
+    # limit (1 ms: 60 of 64; docs/physics.md, "Integrator and time step")
+    timestep: float = DEFAULT_TIMESTEP_S
+    control_every: int = 2  # physics steps a control step
+    # the driver and the checks count control steps: 50 Hz and 10 Hz
     driver_every: int = 20
     record_every: int = 1
     nthread: int | None = None  # None: one per simulation, up to the CPUs

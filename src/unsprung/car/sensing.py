@@ -5,7 +5,7 @@ With ``SimConfig(sensing="ideal")`` (the default) every law reads the exact corn
 accelerometer on the body above each corner, one on each hub and a stroke sensor per
 corner would have:
 
-- accelerations ``z̈_s``, ``z̈_u``: the true ones (one step old, as the ideal sensing has
+- accelerations ``z̈_s``, ``z̈_u``: the true ones (one physics step old, as the ideal sensing has
   them) plus a constant bias per sensor (normal, :attr:`SensorSpec.bias_g` 1σ) and white
   noise of :attr:`SensorSpec.noise_density_g_rthz` over the Nyquist band of the control
   rate (σ = density·√(f_control / 2));

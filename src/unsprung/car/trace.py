@@ -85,6 +85,10 @@ class Trace:
     seat_acc: np.ndarray | None = None
     #: the body's angular velocity in its own frame (n, 3): roll, pitch, yaw rates, rad/s
     body_rate: np.ndarray | None = None
+    #: how old a row's accelerations (``a_z``, ``zs_ddot``, ``zu_ddot``, ``seat_acc``) are
+    #: against its ``t``, s: MuJoCo computes them at the start of the last physics step, so
+    #: one physics step (half the control step at the default step)
+    acc_age_s: float = 0.0
 
 
 @dataclass
@@ -212,6 +216,7 @@ def build_trace(plant, i: int) -> Trace:
         mode_names=controller.mode_names,
         seat_acc=_seat_acc(sd, plant._i_seat.size),
         body_rate=double(vel, slice(13, 16)),
+        acc_age_s=cfg.timestep,
     )
     rec.release()  # the pages just read: this car's part of the record, copied above
     return trace
@@ -244,13 +249,15 @@ def seat_kpis(trace: Trace, fs: float) -> dict:
     if trace.seat_acc is None:
         return {}
     sl = trace.scored
-    angular = np.gradient(trace.body_rate, trace.dt, axis=0)[sl]  # rad/s²
+    angular = np.gradient(trace.body_rate, trace.dt, axis=0)  # rad/s²
     out = {}
     for k, seat in enumerate(SEATS):
-        acc = trace.seat_acc[sl, k]
+        acc = trace.seat_acc[:, k]
         signals = {"x": acc[:, 0], "y": acc[:, 1], "z": acc[:, 2], "roll": angular[:, 0],
                    "pitch": angular[:, 1]}  # fmt: skip
-        v = seat_vibration(signals, fs)
+        v = seat_vibration(signals, fs, scored=sl)  # the weightings run in from the start
+        # ISO 2631-5 takes the scored rows alone: its day is this record repeated
+        signals = {a: s[sl] for a, s in signals.items()}
         # about rest by construction (the reading at rest is taken off): a large mean is the
         # ride's own (a car pushed down by saturated actuators), not gravity left in
         shocks = shock_dose({a: signals[a] for a in ("x", "y", "z")}, fs, about_rest=True)
@@ -262,7 +269,7 @@ def seat_kpis(trace: Trace, fs: float) -> dict:
             "z_mtvv": v.axes["z"].mtvv,
             "crest_max": max(a.crest_factor for a in v.axes.values()),
             "basic_method": float(v.basic_method_enough),
-            "absorbed_power": absorbed_power_vertical(signals["z"], fs),
+            "absorbed_power": absorbed_power_vertical(acc[:, 2], fs, scored=sl),
             "shock_dz": shocks.dose["z"],
             "sed_8h": shocks.s_ed,
         }
@@ -332,7 +339,7 @@ def run_kpis(run: Run, road, weighting: str = "zuo-nayfeh") -> dict:
     if run.error is not None or n < 2:
         return {}
     fs = 1.0 / tr.dt
-    out = kpi.ride_comfort(tr.a_z[sl], fs, weighting)
+    out = kpi.ride_comfort(tr.a_z, fs, weighting, scored=sl)  # filters run in from the start
     sig = kpi.sigma_fz(tr.f_z[sl], run.info.f_z0)
     # share of the time at the actuator's limit (a saturated law is not the law asked for)
     saturated = np.abs(tr.f_c[sl]) >= 0.999 * run.info.f_c_max

@@ -19,8 +19,8 @@ def speed_kmh(text: str) -> float:
     return value
 
 
-#: Physics steps ``unsprung run --timestep`` accepts, s: the model is tuned for 1 ms; finer
-#: steps are the convergence check, coarser ones would no longer resolve the tyre contact.
+#: Physics steps ``unsprung run --timestep`` accepts, s: the default is 0.5 ms; finer steps
+#: are the convergence check, coarser ones than 2 ms would no longer resolve the tyre contact.
 TIMESTEP_RANGE_S = (1e-5, 2e-3)
 
 
@@ -157,7 +157,8 @@ def add_output_options(p: argparse.ArgumentParser, default_out: str = "results")
 
 def sim_config(args: argparse.Namespace, timestep_s: float | None = None):
     """The :class:`~unsprung.car.config.SimConfig` of ``--tyre`` and the sensing options, at
-    the physics step ``timestep_s`` (default the model's 1 ms).
+    the physics step ``timestep_s`` (default :data:`~unsprung.car.config.DEFAULT_TIMESTEP_S`),
+    the control step kept at 1 ms where the step divides it.
 
     The control rate is set last: it is checked against the control step it runs at (a
     rate must divide the control rate).

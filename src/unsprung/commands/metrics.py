@@ -28,7 +28,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--scored",
         action="store_true",
-        help="only the rows whose 'scored' column is 1: a trace's scored section, as run scores it",
+        help="score the rows whose 'scored' column is 1, a trace's scored section, as run"
+        " scores it (the weightings run in over the rows before)",
     )
     p.add_argument(
         "--column", default=None, help="acceleration column (default: first non-time column)"
@@ -80,8 +81,8 @@ def run_seat(args: argparse.Namespace) -> int:
     records = read_records(args.file, list(axes.values()), args.time_column, args.scored)
     first = next(iter(records.values()))
     signals = {a: records[c].values for a, c in axes.items()}
-    seat = seat_vibration(signals, first.fs_hz)
-    extra = _shock_values(signals, first.fs_hz)
+    seat = seat_vibration(signals, first.fs_hz, scored=first.scored)
+    extra = _shock_values(signals, first.fs_hz, first.scored)
     if args.json:
         print(json.dumps({**seat.as_dict(), **extra, "duration_s": first.duration_s,
                           "fs_hz": float(f"{first.fs_hz:.9g}")}))  # fmt: skip
@@ -110,15 +111,16 @@ def run_seat(args: argparse.Namespace) -> int:
     return 0
 
 
-def _shock_values(signals: dict, fs_hz: float) -> dict:
-    """The vertical absorbed power (with a z axis) and ISO 2631-5 (with any of x, y, z)."""
+def _shock_values(signals: dict, fs_hz: float, scored: slice) -> dict:
+    """The vertical absorbed power (with a z axis; its filter run in before ``scored``) and
+    ISO 2631-5 (with any of x, y, z; of the scored rows alone, its day that record repeated)."""
     from unsprung.metrics.absorbed_power import absorbed_power_vertical
     from unsprung.metrics.iso2631_5 import MODEL_RATE_HZ, gravity_left_in, shock_dose
 
     out: dict = {}
     if "z" in signals:
-        out["absorbed_power_w"] = absorbed_power_vertical(signals["z"], fs_hz)
-    translations = {a: v for a, v in signals.items() if a in ("x", "y", "z")}
+        out["absorbed_power_w"] = absorbed_power_vertical(signals["z"], fs_hz, scored=scored)
+    translations = {a: v[scored] for a, v in signals.items() if a in ("x", "y", "z")}
     if "z" in translations and gravity_left_in(translations["z"]):
         out["iso2631_5"] = "not evaluated: the z column's mean says gravity is in it"
     elif translations and fs_hz < MODEL_RATE_HZ:
@@ -136,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
     record = read_record(
         args.file, time_column=args.time_column, column=args.column, scored=args.scored
     )
-    result = ride_comfort(record.values, record.fs_hz, weighting=args.weighting)
+    result = ride_comfort(record.values, record.fs_hz, args.weighting, scored=record.scored)
     # the sample rate as estimated from time stamps, to 9 digits (1000.0000000001102 is noise)
     fs_hz = float(f"{record.fs_hz:.9g}")
     result.update(duration_s=record.duration_s, fs_hz=fs_hz, weighting=args.weighting)

@@ -17,6 +17,7 @@ from unsprung.commands.arguments import (
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    from unsprung.car.config import DEFAULT_TIMESTEP_S
     from unsprung.control.registry import law_names
 
     p = sub.add_parser("run", help="drive the full car over a road and print its KPIs")
@@ -34,10 +35,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--timestep",
         type=timestep_s,
-        default=1e-3,
+        default=None,
         metavar="S",
-        help="physics time step, s (default 0.001; control, driver, checks and the record"
-        " keep their rates where it divides 1 ms)",
+        help=f"physics time step, s (default {DEFAULT_TIMESTEP_S:g}; control, driver, checks"
+        " and the record keep their rates where it divides 1 ms)",
     )
     p.add_argument(
         "--trace",

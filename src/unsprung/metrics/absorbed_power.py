@@ -41,7 +41,7 @@ ABSORBED_POWER_VERTICAL = Weighting(
 TOLERANCE_W = 6.0
 
 
-def absorbed_power_vertical(a_z: np.ndarray, fs_hz: float) -> float:
+def absorbed_power_vertical(a_z: np.ndarray, fs_hz: float, scored: slice | None = None) -> float:
     """The vertical absorbed power of a seat record, W.
 
     Parameters
@@ -50,6 +50,10 @@ def absorbed_power_vertical(a_z: np.ndarray, fs_hz: float) -> float:
         The seat's vertical acceleration, m/s², gravity removed.
     fs_hz : float
         Sample rate, Hz (at least the weighting's minimum).
+    scored : slice, optional
+        The rows the mean covers (default all); the filter runs over the whole record,
+        started at rest at its first sample, as the comfort weightings do
+        (:func:`unsprung.metrics.kpi.ride_comfort`).
 
     Returns
     -------
@@ -59,5 +63,7 @@ def absorbed_power_vertical(a_z: np.ndarray, fs_hz: float) -> float:
     a_ft = np.asarray(a_z, dtype=float) * FT_PER_M
     if a_ft.size == 0:
         return float("nan")
-    filtered = apply_weighting(a_ft, fs_hz, ABSORBED_POWER_VERTICAL)
+    filtered = apply_weighting(a_ft, fs_hz, ABSORBED_POWER_VERTICAL)[scored or slice(None)]
+    if filtered.size == 0:
+        return float("nan")
     return float(np.mean(filtered**2))

@@ -169,19 +169,28 @@ def axes_length(signals: Mapping[str, np.ndarray], known, what: str) -> int:
     return lengths.pop()
 
 
-def seat_vibration(signals: Mapping[str, np.ndarray], fs_hz: float) -> SeatVibration:
+def seat_vibration(
+    signals: Mapping[str, np.ndarray], fs_hz: float, scored: slice | None = None
+) -> SeatVibration:
     """Evaluate unweighted seat signals, axis name (of :data:`AXES`) → samples at ``fs_hz``.
+
+    The weightings run over the whole records, started at rest at their first sample, and
+    the values cover the rows ``scored`` (default all), so that the scoring's start is not
+    read as a jump from zero (:func:`unsprung.metrics.kpi.ride_comfort`).
 
     Raises
     ------
     InputError
         An axis the standard does not name, signals of different lengths, or none.
     """
-    duration = axes_length(signals, AXES, "seat axes") / fs_hz
+    rows = range(axes_length(signals, AXES, "seat axes"))[scored or slice(None)]
+    if len(rows) == 0:
+        raise InputError("seat axes: the scored rows are empty")
+    duration = len(rows) / fs_hz
     axes = {}
     for name, values in signals.items():
         weighted = apply_weighting(np.asarray(values, dtype=float), fs_hz, AXES[name].weighting)
-        axes[name] = axis_vibration(name, weighted, fs_hz)
+        axes[name] = axis_vibration(name, weighted[rows.start : rows.stop : rows.step], fs_hz)
     k = {n: AXES[n].k_comfort for n in axes}
     total_aw = math.sqrt(sum((k[n] * a.aw) ** 2 for n, a in axes.items()))
     total_vdv = sum((k[n] * a.vdv) ** 4 for n, a in axes.items()) ** 0.25

@@ -150,8 +150,17 @@ def performance_index(
     return power(response) / power(response_nom)
 
 
-def ride_comfort(a_z: np.ndarray, fs_hz: float, weighting: str = "zuo-nayfeh") -> dict:
-    """The comfort metrics of one vertical-acceleration record.
+def ride_comfort(
+    a_z: np.ndarray, fs_hz: float, weighting: str = "zuo-nayfeh", scored: slice | None = None
+) -> dict:
+    """The comfort metrics of one vertical-acceleration record, or of its scored rows.
+
+    The weighting filters run over the whole record, started at rest at its first sample;
+    the doses and the peak are taken over ``scored``. A filter started at rest where the
+    scoring starts would read the signal's jump there from zero as an input: on the angled
+    corrugations at 60 km/h, UNS, that start-up edge adds 14 % to VDV_ms, and as the recorded
+    a_z moves by a step with the step, it adds a first-order time-step error of +0.6 %
+    (docs/physics.md, "Integrator and time step").
 
     Parameters
     ----------
@@ -162,6 +171,9 @@ def ride_comfort(a_z: np.ndarray, fs_hz: float, weighting: str = "zuo-nayfeh") -
     weighting : {"zuo-nayfeh", "iso"}
         ``zuo-nayfeh`` weights comfort by Wv and motion sickness by Wms; ``iso`` by the exact
         Wk and Wf.
+    scored : slice, optional
+        The rows the metrics cover (default all); the record before them is the filters'
+        run-in, and should start at rest.
 
     Returns
     -------
@@ -172,8 +184,10 @@ def ride_comfort(a_z: np.ndarray, fs_hz: float, weighting: str = "zuo-nayfeh") -
         raise InputError(f"unknown weighting {weighting!r}; choose one of {', '.join(FAMILIES)}")
     w_comfort, w_sick = FAMILIES[weighting]
     a_z = _as_time_series(a_z)
-    a_v = apply_weighting(a_z, fs_hz, w_comfort)
-    a_ms = apply_weighting(a_z, fs_hz, w_sick)
+    rows = slice(None) if scored is None else scored
+    a_v = apply_weighting(a_z, fs_hz, w_comfort)[rows]
+    a_ms = apply_weighting(a_z, fs_hz, w_sick)[rows]
+    a_z = _as_time_series(a_z[rows])
     return {
         "a_peak": float(a_peak(a_z)),
         "vdv_v": float(vdv(a_v, fs_hz)),

@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import io
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -32,19 +32,22 @@ MIN_DURATION_S = 2.0
 
 @dataclass(frozen=True)
 class Record:
-    """One uniformly sampled signal read from a file."""
+    """One uniformly sampled signal read from a file, and the rows of it that are scored
+    (all, unless it was read with ``scored``: a trace's scored section, the rows before it
+    the weightings' run-in)."""
 
     path: Path
     column: str
     t: np.ndarray
     values: np.ndarray
     fs_hz: float
+    scored: slice = field(default_factory=lambda: slice(None))
 
     @property
     def duration_s(self) -> float:
-        """Record length ``n / fs``, s (each sample stands for one step), to the nanosecond
-        (an fs estimated from time stamps would print 19.999999999999574 for 20 s)."""
-        return round(self.values.size / self.fs_hz, 9)
+        """Length of the scored rows ``n / fs``, s (each sample stands for one step), to the
+        nanosecond (an fs estimated from time stamps would print 19.999999999999574 for 20 s)."""
+        return round(len(range(self.values.size)[self.scored]) / self.fs_hz, 9)
 
 
 def _read_text(path: Path) -> str:
@@ -161,8 +164,9 @@ def read_record(
     column : str, optional
         Name of the signal column; default the first column that is not the time column.
     scored : bool
-        Keep only the rows whose :data:`SCORED_COLUMN` is 1: a trace's scored section, the
-        rows ``unsprung run`` scores.
+        Score only the rows whose :data:`SCORED_COLUMN` is 1, a trace's scored section, as
+        ``unsprung run`` scores it: the record keeps every row (the weightings run in over
+        those before) and its ``scored`` slice names them.
 
     Raises
     ------
@@ -170,7 +174,8 @@ def read_record(
         Empty file, missing column, a row with more fields than the header, a value that is
         not a finite number, a time column that does not increase or is not uniform, a
         sample rate under 100 Hz, a record shorter than :data:`MIN_DURATION_S`, or with
-        ``scored`` no scored column or scored rows that are not one stretch.
+        ``scored`` no scored column, scored rows that are not one stretch or shorter than
+        :data:`MIN_DURATION_S`.
     """
     return next(iter(read_records(path, None if column is None else [column], time_column,
                                   scored).values()))  # fmt: skip
@@ -204,16 +209,21 @@ def read_records(
             raise InputError(
                 f"{path}: header: no signal column {column!r} (columns: {', '.join(others)})"
             )
-    if scored:
-        rows = _scored_rows(path, header, rows)
+    rows_scored = _scored_rows(path, header, rows) if scored else slice(None)
     t = _column(path, time_column, header.index(time_column), rows)
     values = {c: _column(path, c, header.index(c), rows) for c in columns}  # a bad value first
     fs = _sample_rate(path, time_column, t, [line for line, _ in rows])
-    return {c: Record(path, c, t, v, fs) for c, v in values.items()}
+    n_scored = len(range(t.size)[rows_scored])
+    if n_scored / fs < MIN_DURATION_S:
+        raise InputError(
+            f"{path}: column {SCORED_COLUMN!r}: the scored rows are {n_scored / fs:g} s long;"
+            f" at least {MIN_DURATION_S:g} s is needed (one period of the 0.5 Hz band edge)"
+        )
+    return {c: Record(path, c, t, v, fs, rows_scored) for c, v in values.items()}
 
 
-def _scored_rows(path: Path, header: list[str], rows: list) -> list:
-    """The rows of the one stretch whose scored column is 1."""
+def _scored_rows(path: Path, header: list[str], rows: list) -> slice:
+    """The one stretch of rows whose scored column is 1."""
     if SCORED_COLUMN not in header:
         raise InputError(
             f"{path}: header: no {SCORED_COLUMN!r} column to select the scored rows by"
@@ -225,4 +235,4 @@ def _scored_rows(path: Path, header: list[str], rows: list) -> list:
         raise InputError(f"{path}: column {SCORED_COLUMN!r}: no row is 1 (nothing is scored)")
     if inside[-1] - inside[0] + 1 != inside.size:
         raise InputError(f"{path}: column {SCORED_COLUMN!r}: the rows at 1 are not one stretch")
-    return rows[inside[0] : inside[-1] + 1]
+    return slice(int(inside[0]), int(inside[-1]) + 1)

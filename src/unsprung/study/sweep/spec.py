@@ -42,10 +42,11 @@ import hashlib
 import itertools
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from unsprung import fileio
+from unsprung.car.config import DEFAULT_TIMESTEP_S
 from unsprung.errors import InputError
 
 #: A base field without a default.
@@ -57,10 +58,10 @@ FIELDS = {
     "controller": "passive",
     "vehicle": "iwm",
     "tyre": "enveloping",
-    "timestep": 1e-3,
+    "timestep": DEFAULT_TIMESTEP_S,
     "sensing": "ideal",  # unsprung.car.sensing: what the laws read
     "actuator_lag_s": 0.0,  # the suspension actuator's first-order lag, s
-    "control_rate_hz": None,  # the laws' update rate, Hz; None: every physics step
+    "control_rate_hz": None,  # the laws' update rate, Hz; None: every control step (1 ms)
     "seed": None,  # the road file's seed
     "road_scale": 1.0,
     "psd_convention": "one-sided-cpm",
@@ -378,7 +379,7 @@ def _check_runs(runs: list[dict], path: Path, origins: dict[str, str] | None = N
                 elif field == "psd_n_offset":
                     check_tilt(str(run["road"]), 1.0, value)
                 elif field == "control_rate_hz" and value is not None:
-                    SimConfig(timestep=run["timestep"], control_rate_hz=value)
+                    replace(SimConfig().at_timestep(run["timestep"]), control_rate_hz=value)
                 elif field == "c_a" and value is not None:
                     if (
                         isinstance(value, bool)
