@@ -22,6 +22,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
+from unsprung.car.config import SimConfig
 from unsprung.car.simulate import simulate
 from unsprung.cli import main
 from unsprung.metrics.doubt import assess
@@ -39,12 +40,17 @@ ROAD = (
 SAME = [c for c in kpi_columns() if c != "wall_time_s"]
 
 
+#: The sweep machinery's own tests run the 1 ms physics step (half the default's steps):
+#: what they test is the sweep, not the step.
+STEP_S = 1e-3
+
+
 def _spec(tmp_path: Path, axes: str, head: str = "") -> Path:
     (tmp_path / "short_c.toml").write_text(ROAD)
     spec = tmp_path / "sweep.toml"
     spec.write_text(
         f'[sweep]\nname = "t"\n{head}\n[base]\nroad = "short_c.toml"\nspeed_kmh = 60\n'
-        f"[axes]\n{axes}\n"
+        f"timestep = {STEP_S!r}\n[axes]\n{axes}\n"
     )
     return spec
 
@@ -243,7 +249,7 @@ def test_two_by_two_sweep_on_a_local_cluster(tmp_path, capsys):
     # each row is the run it names: the same case run alone in this process (a batch of one
     # car, so only the batch composition differs; 1e-9 allows the last bits of summation)
     road = RoadVariant(str(tmp_path / "short_c.toml"), seed=8).load()
-    alone = simulate(road, 60.0, "uns").kpis
+    alone = simulate(road, 60.0, "uns", config=SimConfig().at_timestep(STEP_S)).kpis
     row = rows[3]
     for key in ("vdv_v", "a_peak", "sigma_fz", "e_c", "stop_hits"):
         assert row[key] == pytest.approx(alone[key], rel=1e-9), key
