@@ -1337,6 +1337,14 @@ MUTANTS: list[Mutant] = [
         (CLI_METRICS,),
     ),
     Mutant(
+        "bench-counts-recorded-rows",
+        "the bench counts a run's recorded rows (control steps) as its physics steps",
+        "src/unsprung/study/bench/measure.py",
+        "return rows * SimConfig().control_every",
+        "return rows",
+        ("tests/test_bench.py::test_the_bench_counts_physics_steps_not_recorded_rows",),
+    ),
+    Mutant(
         "f-c-rms-not-squared",
         "the RMS control force is the mean force",
         "src/unsprung/car/trace.py",

@@ -20,6 +20,20 @@ KEYS = {
 }  # fmt: skip
 
 
+def test_the_bench_counts_physics_steps_not_recorded_rows():
+    # a run's rows are control steps; MuJoCo's limit is per physics step: a short run's rows
+    # times the physics steps a row holds are its simulated time over the physics step
+    from unsprung.car.config import SimConfig
+    from unsprung.car.simulate import simulate
+    from unsprung.road import load_road
+    from unsprung.study.bench.measure import physics_steps
+
+    run = simulate(load_road("gerotek_fatigue").window(0.0, 12.0), 60.0, "passive")
+    rows = run.trace.t.size
+    steps = round(run.trace.t[-1] / SimConfig().timestep)
+    assert physics_steps(rows) == steps and steps == 2 * rows  # 0.5 ms under 1 ms
+
+
 def test_quick_benchmark_has_every_figure():
     res = run_bench(full=False, rounds=1)
     assert KEYS <= set(res)

@@ -10,8 +10,10 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
   then ``mj_step``), so the closed loop is compared with exactly the physics it runs;
 - a closed-loop step (one run, passive / UNS / STFT: sensing, control, driver, patches,
   recording, checks; the stepping loop, without building the model) and its real-time
-  factor;
-- batch throughput of the default comparison's 40 runs (sim-steps per second, wall time);
+  factor; like the bare steps, per physics step (a control step is two of them at the
+  default 0.5 ms step: :func:`physics_steps`);
+- batch throughput of the default comparison's 40 runs (physics car-steps per second, wall
+  time);
 - the STFT estimator's update cost per corner;
 - the scipy peer: the linear 7-DOF full car (:mod:`unsprung.car.linear`) under UNS
   integrated by ``solve_ivp`` on the same corner road inputs, its cost per simulated second
@@ -90,13 +92,13 @@ def step_costs(rounds: int = 5, n: int = 2000) -> dict:
         # rotate the order: the first run after the bare steps was measured slower
         for name in names[r % 3 :] + names[: r % 3]:
             run = simulate(road, SPEED_KMH, name)
-            us = 1e6 * run.loop_wall_s / run.trace.t.size
+            us = 1e6 * run.loop_wall_s / physics_steps(run.trace.t.size)  # a physics step
             add(f"{name}_us", us)
             add(f"ratio_closed_loop_{name}_to_bare_road", us / road_us)
             add(f"ratio_closed_loop_{name}_to_bare_plane", us / plane_us)
     out = {k: statistics.median(v) for k, v in samples.items()}
     for name in names:
-        out[f"{name}_real_time_factor"] = 1e-3 / (out[f"{name}_us"] * 1e-6)
+        out[f"{name}_real_time_factor"] = SimConfig().timestep / (out[f"{name}_us"] * 1e-6)
     for contact, steps in (("hfield-probe", n), ("full-radius", n // 10)):
         m, _ = build_car(road, contact=contact)
         dd = rolling_data(m, speed)
@@ -198,6 +200,16 @@ def _child(code: str) -> list[str]:
     return proc.stdout.strip().splitlines()
 
 
+def physics_steps(rows: int) -> int:
+    """The physics car-steps of ``rows`` recorded rows of the default set-up: a row is a
+    control step, ``SimConfig().control_every`` physics steps (two at the default 0.5 ms
+    step). MuJoCo's limit and the bare steps are per physics step, so the closed-loop and
+    the comparison's figures are too."""
+    from unsprung.car.config import SimConfig
+
+    return rows * SimConfig().control_every
+
+
 def batch_and_memory(out_dir: str, full: bool) -> dict:
     """The default comparison's throughput (in a child process) and peak memory."""
     code = f"""
@@ -217,8 +229,8 @@ print('WORKERS', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
     result = next(line for line in lines if line.startswith("RESULT")).split()
     out.update(
         compare_wall_s=float(result[1]),
-        compare_sim_steps=int(result[2]),
-        compare_steps_per_s=int(result[2]) / float(result[1]),
+        compare_sim_steps=physics_steps(int(result[2])),
+        compare_steps_per_s=physics_steps(int(result[2])) / float(result[1]),
         compare_bytes=int(result[3]),
         compare_largest_file_bytes=int(result[4]),
         compare_peak_rss_mb=int(lines[-1]) / 1024.0,
