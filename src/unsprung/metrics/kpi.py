@@ -159,8 +159,8 @@ def ride_comfort(
     the doses and the peak are taken over ``scored``. A filter started at rest where the
     scoring starts would read the signal's jump there from zero as an input: on the angled
     corrugations at 60 km/h, UNS, that start-up edge adds 14 % to VDV_ms, and as the recorded
-    a_z moves by a step with the step, it adds a first-order time-step error of +0.6 %
-    (docs/physics.md, "Integrator and time step").
+    a_z moves by a step with the step, it adds a first-order time-step error (+1.1 % at a
+    1 ms step; docs/physics.md, "Integrator and time step").
 
     Parameters
     ----------
