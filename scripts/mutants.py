@@ -1300,8 +1300,8 @@ MUTANTS: list[Mutant] = [
         "seat-scores-its-run-in",
         "a seat's values cover the whole record, run-in included, whatever rows are scored",
         "src/unsprung/metrics/iso2631.py",
-        'rows = range(axes_length(signals, AXES, "seat axes"))[scored or slice(None)]',
-        'rows = range(axes_length(signals, AXES, "seat axes"))',
+        "rows = scored or slice(None)",
+        "rows = slice(None)",
         ("tests/test_iso2631.py",),
     ),
     Mutant(
@@ -1339,7 +1339,7 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "bench-counts-recorded-rows",
         "the bench counts a run's recorded rows (control steps) as its physics steps",
-        "src/unsprung/study/bench/measure.py",
+        "src/unsprung/study/bench/limit.py",
         "return rows * SimConfig().control_every",
         "return rows",
         ("tests/test_bench.py::test_the_bench_counts_physics_steps_not_recorded_rows",),

@@ -26,7 +26,7 @@ def test_the_bench_counts_physics_steps_not_recorded_rows():
     from unsprung.car.config import SimConfig
     from unsprung.car.simulate import simulate
     from unsprung.road import load_road
-    from unsprung.study.bench.measure import physics_steps
+    from unsprung.study.bench.limit import physics_steps
 
     run = simulate(load_road("gerotek_fatigue").window(0.0, 12.0), 60.0, "passive")
     rows = run.trace.t.size

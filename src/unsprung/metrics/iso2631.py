@@ -183,14 +183,15 @@ def seat_vibration(
     InputError
         An axis the standard does not name, signals of different lengths, or none.
     """
-    rows = range(axes_length(signals, AXES, "seat axes"))[scored or slice(None)]
-    if len(rows) == 0:
+    rows = scored or slice(None)
+    n_scored = len(range(axes_length(signals, AXES, "seat axes"))[rows])
+    if n_scored == 0:
         raise InputError("seat axes: the scored rows are empty")
-    duration = len(rows) / fs_hz
+    duration = n_scored / fs_hz
     axes = {}
     for name, values in signals.items():
         weighted = apply_weighting(np.asarray(values, dtype=float), fs_hz, AXES[name].weighting)
-        axes[name] = axis_vibration(name, weighted[rows.start : rows.stop : rows.step], fs_hz)
+        axes[name] = axis_vibration(name, weighted[rows], fs_hz)
     k = {n: AXES[n].k_comfort for n in axes}
     total_aw = math.sqrt(sum((k[n] * a.aw) ** 2 for n, a in axes.items()))
     total_vdv = sum((k[n] * a.vdv) ** 4 for n, a in axes.items()) ** 0.25

@@ -16,6 +16,16 @@ import mujoco
 SPEED_KMH = 60.0
 
 
+def physics_steps(rows: int) -> int:
+    """The physics car-steps of ``rows`` recorded rows of the default set-up: a row is a
+    control step, ``SimConfig().control_every`` physics steps (two at the default 0.5 ms
+    step). MuJoCo's limit and the bare steps are per physics step, so the closed-loop and
+    the comparison's figures are too."""
+    from unsprung.car.config import SimConfig
+
+    return rows * SimConfig().control_every
+
+
 def median_time(fn, repeats: int) -> float:
     times = []
     for _ in range(repeats):

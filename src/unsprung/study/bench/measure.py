@@ -11,7 +11,7 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
 - a closed-loop step (one run, passive / UNS / STFT: sensing, control, driver, patches,
   recording, checks; the stepping loop, without building the model) and its real-time
   factor; like the bare steps, per physics step (a control step is two of them at the
-  default 0.5 ms step: :func:`physics_steps`);
+  default 0.5 ms step: :func:`unsprung.study.bench.limit.physics_steps`);
 - batch throughput of the default comparison's 40 runs (physics car-steps per second, wall
   time);
 - the STFT estimator's update cost per corner;
@@ -45,7 +45,14 @@ import time
 
 import numpy as np
 
-from unsprung.study.bench.limit import SPEED_KMH, bracketed, median_time, mj_steps, rolling_data
+from unsprung.study.bench.limit import (
+    SPEED_KMH,
+    bracketed,
+    median_time,
+    mj_steps,
+    physics_steps,
+    rolling_data,
+)
 from unsprung.study.progress import Progress
 
 ROAD = "gerotek_fatigue"
@@ -198,16 +205,6 @@ def _child(code: str) -> list[str]:
         [sys.executable, "-c", code + _PEAK_RSS], capture_output=True, text=True, check=True
     )
     return proc.stdout.strip().splitlines()
-
-
-def physics_steps(rows: int) -> int:
-    """The physics car-steps of ``rows`` recorded rows of the default set-up: a row is a
-    control step, ``SimConfig().control_every`` physics steps (two at the default 0.5 ms
-    step). MuJoCo's limit and the bare steps are per physics step, so the closed-loop and
-    the comparison's figures are too."""
-    from unsprung.car.config import SimConfig
-
-    return rows * SimConfig().control_every
 
 
 def batch_and_memory(out_dir: str, full: bool) -> dict:

@@ -55,6 +55,7 @@ def car_steps(sweep) -> int:
     from unsprung.car.plant import FullCarPlant
     from unsprung.car.vehicle import build_car
     from unsprung.road.variant import RoadVariant
+    from unsprung.study.bench.limit import physics_steps
 
     cfg = SimConfig()
     model, info = build_car()
@@ -64,7 +65,7 @@ def car_steps(sweep) -> int:
         if seed not in per_seed:
             road = RoadVariant(SWEEP_ROAD, seed).load()
             plant = FullCarPlant(model, info, [road], [SWEEP_SPEED_KMH / 3.6], cfg)
-            per_seed[seed] = int(plant.n_control[0]) * cfg.control_every
+            per_seed[seed] = physics_steps(int(plant.n_control[0]))
     return sum(per_seed[r["seed"]] for r in sweep.runs)
 
 
