@@ -1345,6 +1345,27 @@ MUTANTS: list[Mutant] = [
         ("tests/test_bench.py::test_the_bench_counts_physics_steps_not_recorded_rows",),
     ),
     Mutant(
+        "plane-clock-on-every-transition",
+        "the sweep's plane clock times the step on every task transition, not only as a task"
+        " starts and ends executing",
+        "src/unsprung/study/bench/sweep.py",
+        'if "executing" in (start, finish):',
+        "if True:",
+        (
+            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends",
+        ),
+    ),
+    Mutant(
+        "plane-clock-times-no-steps",
+        "the plane clock divides by its steps without stepping the car",
+        "src/unsprung/study/bench/sweep.py",
+        "mj_steps(self.model, data, self.steps)",
+        "mj_steps(self.model, data, 1)",
+        (
+            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends",
+        ),
+    ),
+    Mutant(
         "f-c-rms-not-squared",
         "the RMS control force is the mean force",
         "src/unsprung/car/trace.py",

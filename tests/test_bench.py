@@ -1,6 +1,7 @@
 """The benchmark runs and reports every figure; the fast paths agree with the plain ones."""
 
 import csv
+import itertools
 import math
 
 import numpy as np
@@ -32,6 +33,32 @@ def test_the_bench_counts_physics_steps_not_recorded_rows():
     rows = run.trace.t.size
     steps = round(run.trace.t[-1] / SimConfig().timestep)
     assert physics_steps(rows) == steps and steps == 2 * rows  # 0.5 ms under 1 ms
+
+
+def test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends():
+    # the plugin times the plane step when a task enters and leaves "executing", not on the
+    # worker's other transitions (a task is "waiting", "ready", "executing", "memory",
+    # "released" in a worker), and each timing is a bare plane step as the bench's limit
+    # times it in the main process
+    from types import SimpleNamespace
+
+    from unsprung.study.bench.limit import plane_step_us
+    from unsprung.study.bench.sweep import PlaneClock, _clock_samples
+
+    clock = PlaneClock(steps=400)
+    clock.setup(None)
+    life = ["waiting", "ready", "executing", "memory", "released"]
+    for key in ("a", "b"):
+        for start, finish in itertools.pairwise(life):
+            clock.transition(key, start, finish)
+    assert len(clock.samples) == 4
+    worker = SimpleNamespace(plugins={PlaneClock.name: clock})
+    assert _clock_samples(worker) == clock.samples
+    # the same step: within a factor 2, what this host's speed moves by between two
+    # timings a second apart (30 and 45 µs have been read within a minute)
+    here = plane_step_us(n=400, repeats=1)
+    for us in clock.samples:
+        assert 0.5 * here < us < 2.0 * here, (us, here)
 
 
 def test_quick_benchmark_has_every_figure():

@@ -3,7 +3,12 @@
 - ``ratio_sweep_to_limit``: a 200-run sweep (gerotek_fatigue at 60 km/h, 5 controllers ×
   40 road seeds, batches of 20 cars; no recordings or figures) through the sweep engine
   with one worker per core, its wall time against MuJoCo's own limit for it — its
-  car-steps at the bare plane step's cost, shared over the cores.
+  car-steps at the bare plane step's cost, shared over the cores. The plane step is timed
+  in each worker process as it takes and ends each batch (:class:`PlaneClock`), so that the
+  limit is of the cores and the minutes the batches ran on: on this host one core's plane
+  step has read 30 µs while the other's read 45, and either moves between the two levels
+  within a minute, so a step timed in the main process before and after the sweep (kept as
+  ``sweep_bracket_plane_us``) samples one core at two instants.
 - ``compile_s``: what numba's compilation of the plant's per-step kernels adds to the
   first run after an install: a short run (the 10 m bump road at 60 km/h) in a fresh
   interpreter with an empty kernel cache, less the same run in another with the cache it
@@ -18,6 +23,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from distributed.diagnostics.plugin import WorkerPlugin
 
 #: The sweep the bench and ``scripts/bench_sweep.py`` run.
 SWEEP_ROAD = "gerotek_fatigue"
@@ -69,10 +76,57 @@ def car_steps(sweep) -> int:
     return sum(per_seed[r["seed"]] for r in sweep.runs)
 
 
+class PlaneClock(WorkerPlugin):
+    """A Dask worker plugin: the bare plane step (µs), timed in the worker each time a
+    task starts and ends executing, into ``samples``.
+
+    The worker calls ``transition`` on its event-loop thread between a task's end and the
+    next one's start, so a timing never overlaps the worker's own batch; 1000 steps take
+    30–50 ms, under 0.2 % of a bench batch.
+    """
+
+    name = "unsprung-plane-clock"
+    idempotent = True
+
+    def __init__(self, steps: int = 1000):
+        self.steps = steps
+        self.samples: list[float] = []
+
+    def setup(self, worker=None) -> None:
+        from unsprung.car.vehicle import build_car
+
+        self.model, _ = build_car()
+
+    def transition(self, key, start, finish, **kwargs) -> None:
+        if "executing" in (start, finish):
+            self.samples.append(self.plane_us())
+
+    def plane_us(self) -> float:
+        from unsprung.study.bench.limit import SPEED_KMH, mj_steps, rolling_data
+
+        data = rolling_data(self.model, SPEED_KMH / 3.6)
+        t = time.perf_counter()
+        mj_steps(self.model, data, self.steps)
+        return 1e6 * (time.perf_counter() - t) / self.steps
+
+
+def _clock_samples(dask_worker) -> list[float]:
+    return list(dask_worker.plugins[PlaneClock.name].samples)
+
+
 def sweep_figures(runs: int = 200) -> dict:
     """The sweep's wall time, car-steps and ratio to MuJoCo's limit: its car-steps at the
-    bare plane step timed just before and after it (``sweep_plane_us``), over the cores."""
+    bare plane step over the cores, the step the mean of those the workers timed as each
+    batch started and ended (``sweep_plane_us``, :class:`PlaneClock`).
+
+    The sweep runs through the engine on a local cluster started here as the engine starts
+    its own (:func:`unsprung.study.sweep.engine.cluster`), timed from before the cluster
+    starts, so its start-up counts as before; the plugin needs a client of its own to be
+    registered and read. ``sweep_bracket_plane_us`` and ``ratio_sweep_to_bracket_limit``
+    are the same with the step timed in this process just before and after.
+    """
     from unsprung.study.bench.limit import bracketed
+    from unsprung.study.sweep.engine import cluster
     from unsprung.study.sweep.run import run_sweep
     from unsprung.study.sweep.spec import parse_sweep
 
@@ -84,20 +138,31 @@ def sweep_figures(runs: int = 200) -> dict:
     def timed():
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
-            result = run_sweep(sweep, Path(tmp), workers=cores, progress=False)
-            return result, time.perf_counter() - t0
+            with cluster(workers=cores) as client:
+                client.register_plugin(PlaneClock())
+                address = client.scheduler.address
+                result = run_sweep(sweep, Path(tmp), scheduler=address, progress=False)
+                samples = [x for xs in client.run(_clock_samples).values() for x in xs]
+            return result, time.perf_counter() - t0, samples
 
-    (result, wall), plane_us = bracketed(timed)
+    (result, wall, samples), bracket_us = bracketed(timed)
     if result.ran != len(sweep.runs) or result.lost:
         raise RuntimeError(f"the bench's sweep lost runs: {result.lost}")
+    if not samples:
+        raise RuntimeError("the bench's sweep workers timed no plane step")
+    plane_us = sum(samples) / len(samples)
     limit = steps * plane_us * 1e-6 / cores
+    bracket_limit = steps * bracket_us * 1e-6 / cores
     return {
         "sweep_runs": len(sweep.runs),
         "sweep_car_steps": steps,
         "sweep_wall_s": wall,
         "sweep_plane_us": plane_us,
+        "sweep_plane_samples": len(samples),
         "sweep_limit_s": limit,
         "ratio_sweep_to_limit": wall / limit,
+        "sweep_bracket_plane_us": bracket_us,
+        "ratio_sweep_to_bracket_limit": wall / bracket_limit,
     }
 
 

@@ -29,9 +29,17 @@ ADDRESS_ENV = "DASK_SCHEDULER_ADDRESS"
 #: 10 ms, GIL time taken from a Python-bound simulation loop) and no GIL monitor. Set in the
 #: environment, so a local cluster's worker processes inherit them; for `dask worker`s on
 #: other machines, export the same variables there.
+#:
+#: ``MALLOC_MMAP_THRESHOLD_``: Dask's nanny sets glibc's ``MALLOC_TRIM_THRESHOLD_`` in every
+#: worker, which also fixes the mmap threshold at 128 KiB, so every array of a run's trace
+#: and KPIs (a 60 km/h run's columns are 88–350 kB) is mapped fresh and page-faults on first
+#: touch: 426 000 faults and 1.9 s for a 20-car sweep batch's traces and KPIs, against 0.8 s
+#: without the variable. At 4 MiB they come from the heap, which the trim threshold still
+#: returns to the system (1.0 s); arrays above it (a 10 km/h record) are mapped as before.
 WORKER_ENV = {
     "DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED": "False",
     "DASK_DISTRIBUTED__ADMIN__SYSTEM_MONITOR__GIL__ENABLED": "False",
+    "MALLOC_MMAP_THRESHOLD_": str(4 * 1024 * 1024),
 }
 
 
