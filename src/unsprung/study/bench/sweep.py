@@ -120,13 +120,14 @@ def sweep_figures(runs: int = 200) -> dict:
     batch started and ended (``sweep_plane_us``, :class:`PlaneClock`).
 
     The sweep runs through the engine on a local cluster started here as the engine starts
-    its own (:func:`unsprung.study.sweep.engine.cluster`), timed from before the cluster
+    its own (:func:`unsprung.study.sweep.engine.cluster`, the sweep's worker environment),
+    timed from before the cluster
     starts, so its start-up counts as before; the plugin needs a client of its own to be
     registered and read. ``sweep_bracket_plane_us`` and ``ratio_sweep_to_bracket_limit``
     are the same with the step timed in this process just before and after.
     """
     from unsprung.study.bench.limit import bracketed
-    from unsprung.study.sweep.engine import cluster
+    from unsprung.study.sweep.engine import SWEEP_WORKER_ENV, cluster
     from unsprung.study.sweep.run import run_sweep
     from unsprung.study.sweep.spec import parse_sweep
 
@@ -138,7 +139,7 @@ def sweep_figures(runs: int = 200) -> dict:
     def timed():
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
-            with cluster(workers=cores) as client:
+            with cluster(workers=cores, worker_env=SWEEP_WORKER_ENV) as client:
                 client.register_plugin(PlaneClock())
                 address = client.scheduler.address
                 result = run_sweep(sweep, Path(tmp), scheduler=address, progress=False)

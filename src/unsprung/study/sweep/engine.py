@@ -29,18 +29,19 @@ ADDRESS_ENV = "DASK_SCHEDULER_ADDRESS"
 #: 10 ms, GIL time taken from a Python-bound simulation loop) and no GIL monitor. Set in the
 #: environment, so a local cluster's worker processes inherit them; for `dask worker`s on
 #: other machines, export the same variables there.
-#:
-#: ``MALLOC_MMAP_THRESHOLD_``: Dask's nanny sets glibc's ``MALLOC_TRIM_THRESHOLD_`` in every
-#: worker, which also fixes the mmap threshold at 128 KiB, so every array of a run's trace
-#: and KPIs (a 60 km/h run's columns are 88–350 kB) is mapped fresh and page-faults on first
-#: touch: 426 000 faults and 1.9 s for a 20-car sweep batch's traces and KPIs, against 0.8 s
-#: without the variable. At 4 MiB they come from the heap, which the trim threshold still
-#: returns to the system (1.0 s); arrays above it (a 10 km/h record) are mapped as before.
 WORKER_ENV = {
     "DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED": "False",
     "DASK_DISTRIBUTED__ADMIN__SYSTEM_MONITOR__GIL__ENABLED": "False",
-    "MALLOC_MMAP_THRESHOLD_": str(4 * 1024 * 1024),
 }
+#: A sweep's local workers: glibc's mmap threshold at 4 MiB. Dask's nanny sets
+#: ``MALLOC_TRIM_THRESHOLD_`` in every worker, which also fixes the mmap threshold at
+#: 128 KiB, so every array of a run's trace and KPIs (a 60 km/h run's columns are 88–350 kB)
+#: is mapped fresh and page-faults on first touch: 426 000 faults and 1.9 s for a 20-car
+#: sweep batch's traces and KPIs, against 0.8 s without the variable. At 4 MiB they come
+#: from the heap, which the trim threshold still returns to the system (1.0 s). Not for the
+#: comparison's workers: there the heap's fragments raised the largest worker's own peak
+#: from about 500 to 527–538 MB (its recordings and figures), for no time measured.
+SWEEP_WORKER_ENV = {"MALLOC_MMAP_THRESHOLD_": str(4 * 1024 * 1024)}
 
 
 #: The Dask event topic's prefix that tasks report their progress on (each study its own
@@ -64,7 +65,9 @@ class Task:
 
 
 @contextlib.contextmanager
-def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterator:
+def cluster(
+    scheduler: str | None = None, workers: int | None = None, worker_env: dict | None = None
+) -> Iterator:
     """A Dask client on ``scheduler`` (or ``$DASK_SCHEDULER_ADDRESS``), else a local cluster.
 
     Parameters
@@ -73,6 +76,9 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
         ``tcp://HOST:PORT`` of a running ``dask scheduler``.
     workers : int, optional
         Worker processes of the local cluster (default: one per CPU).
+    worker_env : dict, optional
+        Environment variables of the local cluster's worker processes (e.g.
+        :data:`SWEEP_WORKER_ENV`); a running scheduler's workers keep their own.
 
     Raises
     ------
@@ -109,6 +115,7 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
             processes=True,
             dashboard_address=":0",  # any free port: no clash with another cluster
             silence_logs=logging.CRITICAL,  # task errors come back through the futures
+            env=dict(worker_env or {}),
         )
     except BaseException:
         _restore_mask(mask)

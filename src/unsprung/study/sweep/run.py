@@ -20,6 +20,7 @@ from unsprung.study.columns import DOUBT_COLUMNS
 from unsprung.study.progress import StudyProgress
 from unsprung.study.sweep.batch import kpi_columns, run_batch
 from unsprung.study.sweep.engine import (
+    SWEEP_WORKER_ENV,
     Task,
     cluster,
     progress_events,
@@ -127,7 +128,10 @@ def run_sweep(
 
     try:
         # nothing is written before the cluster answers (an unreachable scheduler: one line)
-        with cluster(scheduler, workers) as client, progress_events(client, topic, running):
+        with (
+            cluster(scheduler, workers, SWEEP_WORKER_ENV) as client,
+            progress_events(client, topic, running),
+        ):
             ensure_dir(out)
             _write_meta(sweep, out)
             lost = run_tasks(client, tasks, arrived)
