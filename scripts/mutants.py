@@ -1345,6 +1345,14 @@ MUTANTS: list[Mutant] = [
         ("tests/test_bench.py::test_the_bench_counts_physics_steps_not_recorded_rows",),
     ),
     Mutant(
+        "scaling-counts-recorded-rows",
+        "the scaling bench counts its runs' recorded rows (control steps) as physics steps",
+        "src/unsprung/study/bench/scaling.py",
+        'steps = physics_steps(sum(r["steps"] for r in results))',
+        'steps = sum(r["steps"] for r in results)',
+        ("tests/test_bench.py::test_the_scaling_bench_counts_physics_steps",),
+    ),
+    Mutant(
         "plane-clock-on-every-transition",
         "the sweep's plane clock times the step on every task transition, not only as a task"
         " starts and ends executing",

@@ -61,6 +61,19 @@ def test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends():
         assert 0.5 * here < us < 2.0 * here, (us, here)
 
 
+def test_the_scaling_bench_counts_physics_steps():
+    # one car on the scaling bench's 30 m: its car-steps are the physics steps of its
+    # simulated time (two a recorded row at the default 0.5 ms), as the limit counts them
+    from unsprung.car.config import SimConfig
+    from unsprung.car.simulate import simulate
+    from unsprung.study.bench.scaling import SPEED_KMH, WINDOW_M, _measure
+
+    row = _measure(1, 1)
+    run = simulate(load_road("gerotek_fatigue").window(0.0, WINDOW_M), SPEED_KMH, "passive")
+    assert row["car_steps"] == round(run.trace.t[-1] / SimConfig().timestep)
+    assert row["car_steps_per_s"] == row["car_steps"] / row["loop_wall_s"]
+
+
 def test_quick_benchmark_has_every_figure():
     res = run_bench(full=False, rounds=1)
     assert KEYS <= set(res)

@@ -4,7 +4,7 @@
 number of worker processes (1, 2), that many worker processes at once, each stepping one
 batch of cars through the closed loop (the default comparison's five laws in turn, on the
 fatigue road's first 30 m at 60 km/h, one MuJoCo thread per process) and reports the
-throughput in car-steps per second of the stepping loops (building the model and the road
+throughput in physics car-steps per second of the stepping loops (building the model and the road
 grids is left out: it is per batch, not per step). It writes ``scaling.csv`` and
 ``scaling.png`` and returns the table.
 """
@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 from unsprung.fileio import ensure_dir, write_text
+from unsprung.study.bench.limit import physics_steps
 
 #: Cars per batch and worker processes the scaling bench measures.
 CARS = (1, 2, 5, 10, 20, 40)
@@ -63,7 +64,8 @@ def _measure(cars: int, workers: int) -> dict:
         if p.returncode:
             raise RuntimeError(f"a scaling worker failed (exit {p.returncode})")
         results.append(json.loads(out.strip().splitlines()[-1]))
-    steps = sum(r["steps"] for r in results)
+    # a run's steps are its recorded rows, control steps: MuJoCo's are physics steps
+    steps = physics_steps(sum(r["steps"] for r in results))
     wall = max(r["loop_s"] for r in results)  # the loops overlap; the last one ends it
     return {"cars": cars, "workers": workers, "car_steps": steps, "loop_wall_s": wall,
             "car_steps_per_s": steps / wall}  # fmt: skip
@@ -102,7 +104,7 @@ def _plot(rows: list[dict], path: Path) -> None:
     ax.set_xscale("log")
     ax.set_xticks(CARS, [str(c) for c in CARS])
     ax.set_xlabel("cars per batch")
-    ax.set_ylabel("throughput, thousand car-steps/s")
+    ax.set_ylabel("throughput, thousand physics car-steps/s")
     ax.set_title("Closed-loop throughput (fatigue road, 60 km/h, 5 laws)")
     ax.grid(True, alpha=0.3)
     ax.legend()
