@@ -117,6 +117,10 @@ QUARTER = "tests/test_quarter_car.py"
 VEHICLE = "tests/test_vehicle.py"
 RECORD = "tests/test_record.py"
 SIMULATE = "tests/test_simulate.py"
+# one road and speed of test_simulate's Gerotek tests: its fixture then simulates only the
+# runs they read, not all thirteen (tests/test_simulate.py, _selected_keys)
+GEROTEK_TRACE = f"{SIMULATE}::test_the_trace_carries_no_load_in_the_air_and_never_a_negative_one"
+GEROTEK_DRIVER = f"{SIMULATE}::test_driver_holds_speed_and_line_on_every_gerotek_road"
 COMPARE = "tests/test_compare.py"
 WEIGHTING = "tests/test_weighting.py"
 KPI = "tests/test_kpi.py"
@@ -210,7 +214,7 @@ MUTANTS: list[Mutant] = [
         PLANT,
         "SEATED_M = 1e-9",
         "SEATED_M = 1e-3",
-        (f"{SIMULATE}::test_the_trace_carries_no_load_in_the_air_and_never_a_negative_one",),
+        (f"{GEROTEK_TRACE}[10.0-gerotek_potholes]",),
     ),
     # --- control laws, controllers, registry --------------------------------------------------
     Mutant(
@@ -472,7 +476,7 @@ MUTANTS: list[Mutant] = [
         KERNELS,
         "half_base = cam_shift * (radius * (q_ra2 * rho + q_ra1 * math.sqrt(rho)))",
         "half_base = 0.0 * cam_shift * (radius * (q_ra2 * rho + q_ra1 * math.sqrt(rho)))",
-        (TANDEM_POTHOLE, SIMULATE),
+        (TANDEM_POTHOLE, f"{GEROTEK_DRIVER}[10.0-gerotek_potholes]"),
     ),
     Mutant(
         "tandem-base-static",
@@ -480,7 +484,7 @@ MUTANTS: list[Mutant] = [
         KERNELS,
         "rho = max(qpos[i, q_tyre[c]] - hang_q[c], 0.0) / radius",
         "rho = (0.0 * qpos[i, q_tyre[c]] - hang_q[c]) / radius",
-        (TANDEM_POTHOLE, SIMULATE),
+        (TANDEM_POTHOLE, f"{GEROTEK_TRACE}[10.0-gerotek_parallel_corrugations]"),
     ),
     Mutant(
         "tandem-one-pass",
@@ -488,7 +492,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/car/plant.py",
         "TANDEM_PASSES = 8",
         "TANDEM_PASSES = 1",
-        (SIMULATE,),
+        (f"{GEROTEK_TRACE}[10.0-gerotek_potholes]",),
     ),
     Mutant(
         "envelope-disc-no-width",
@@ -1507,7 +1511,7 @@ MUTANTS: list[Mutant] = [
         "        self.update_patches()",
         "        self.update_patches()\n        self.batch.step(ids, stage=self._step_stage)\n"
         "        self._refresh_sensors()",
-        (SIMULATE,),
+        (f"{GEROTEK_TRACE}[10.0-gerotek_parallel_corrugations]",),
     ),
     Mutant(
         "slip-loop-sign",
@@ -1555,7 +1559,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/car/trace.py",
         "slip_share_max=float(np.max(np.mean(np.abs(tr.slip[sl]) > SLIP_LIMIT, axis=0))),",
         "slip_share_max=float(np.mean(np.abs(tr.slip[sl]) > SLIP_LIMIT)),",
-        (SIMULATE,),
+        (f"{GEROTEK_DRIVER}[10.0-gerotek_potholes]",),
     ),
     Mutant(
         "doubt-liftoff-minor-at-major",

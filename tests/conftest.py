@@ -40,5 +40,10 @@ def _rank(nodeid: str) -> int:
 
 
 def pytest_collection_modifyitems(session, config, items) -> None:
+    # only in pytest-xdist's workers (each collects, and the controller hands out their
+    # order): a plain run keeps the order it was given, so that ``-x`` over a few tests
+    # (the mutation runner's selections, cheapest first) stops before the long ones
+    if not hasattr(config, "workerinput"):
+        return
     # a stable sort: within a rank (and among the rest) the collection order stays
     items.sort(key=lambda item: _rank(item.nodeid))

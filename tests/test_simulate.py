@@ -24,15 +24,41 @@ GEROTEK = [
 pytestmark = pytest.mark.xdist_group("simulate")
 
 
+ALL_KEYS = [(name, speed) for name in GEROTEK for speed in (10.0, 60.0)]
+#: The runs of ``gerotek_runs`` that its tests without a road and speed parameter read.
+READS = {
+    "test_batch_and_single_runs_are_identical": [("gerotek_potholes", 60.0)],
+    "test_kpis_cover_the_scored_section_only": [("gerotek_fatigue", 60.0)],
+    "test_no_comb_in_the_unsprung_spectra_at_10_kmh": [("gerotek_fatigue", 10.0)],
+}
+
+
+def _selected_keys(request) -> list:
+    """The (road, speed) runs the selected tests of this module read: all of them in the
+    suite, where every test is selected; one or two where a few tests are (the mutation
+    runner's selections), so a run of one test does not simulate all thirteen."""
+    keys = set()
+    for item in request.session.items:
+        if item.module is not request.module or "gerotek_runs" not in item.fixturenames:
+            continue
+        params = getattr(item, "callspec", None)
+        params = params.params if params else {}
+        if "name" in params and "speed" in params:
+            keys.add((params["name"], float(params["speed"])))
+        else:  # a reader not listed in READS gets every run
+            keys.update(READS.get(item.originalname, ALL_KEYS))
+    return [k for k in ALL_KEYS if k in keys]
+
+
 @pytest.fixture(scope="module")
-def gerotek_runs():
+def gerotek_runs(request):
     # one batch (a run does not depend on its batch: test_determinism.py), so the per-step
     # work outside MuJoCo is paid once, not once per road and speed: passive everywhere, UNS
     # at 60 km/h (the wheels in the air: traction control and the landing under an active
     # law) and on fatigue at 10 km/h (the spectra's test) — a UNS run at 10 km/h is six of
     # a 60 km/h run's steps and adds nothing the others do not check
-    keys = [(name, speed) for name in GEROTEK for speed in (10.0, 60.0)]
-    roads = {name: load_road(name) for name in GEROTEK}
+    keys = _selected_keys(request)
+    roads = {name: load_road(name) for name in {n for n, _ in keys}}
     laws = {k: ("passive", "uns") if k[1] == 60.0 or k[0] == "gerotek_fatigue" else ("passive",)
             for k in keys}  # fmt: skip
     cases = [Case(roads[n], v, c) for (n, v) in keys for c in laws[n, v]]

@@ -80,9 +80,10 @@ class PlaneClock(WorkerPlugin):
     """A Dask worker plugin: the bare plane step (µs), timed in the worker each time a
     task starts and ends executing, into ``samples``.
 
-    The worker calls ``transition`` on its event-loop thread between a task's end and the
-    next one's start, so a timing never overlaps the worker's own batch; 1000 steps take
-    30–50 ms, under 0.2 % of a bench batch.
+    The worker calls ``transition`` on its event-loop thread as it handles a task's
+    transitions, before it hands the task to its executor thread or after the task has
+    returned, so a timing does not overlap the worker's own batch; two timings of 1000 steps
+    take 60–100 ms a batch, about 0.3 % of a bench batch's 20–36 s, inside the wall time.
     """
 
     name = "unsprung-plane-clock"
@@ -119,12 +120,12 @@ def sweep_figures(runs: int = 200) -> dict:
     bare plane step over the cores, the step the mean of those the workers timed as each
     batch started and ended (``sweep_plane_us``, :class:`PlaneClock`).
 
-    The sweep runs through the engine on a local cluster started here as the engine starts
-    its own (:func:`unsprung.study.sweep.engine.cluster`, the sweep's worker environment),
-    timed from before the cluster
-    starts, so its start-up counts as before; the plugin needs a client of its own to be
-    registered and read. ``sweep_bracket_plane_us`` and ``ratio_sweep_to_bracket_limit``
-    are the same with the step timed in this process just before and after.
+    The sweep runs through the engine (``run_sweep``) on a local cluster started here as
+    the engine starts its own (:func:`unsprung.study.sweep.engine.cluster`, with the
+    sweep's worker environment), timed from before the cluster starts, so its start-up
+    counts; the plugin needs a client of its own to be registered and read.
+    ``sweep_bracket_plane_us`` and ``ratio_sweep_to_bracket_limit`` are the same with the
+    step timed in this process just before and after.
     """
     from unsprung.study.bench.limit import bracketed
     from unsprung.study.sweep.engine import SWEEP_WORKER_ENV, cluster
