@@ -263,7 +263,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "np.minimum(np.maximum(c_ctrl, 0.0), c_a)",
         "np.maximum(c_ctrl, 0.0)",
-        (CONTROL, LAW_TABLES),
+        (f"{CONTROL}::test_semi_active_laws_never_add_energy",),
     ),
     Mutant(
         "laws-band-edges-swapped",
@@ -335,7 +335,7 @@ MUTANTS: list[Mutant] = [
         CONTROLLERS,
         "x = (s.stroke, s.zs_dot, s.tyre_defl, s.zu_dot)",
         "x = (s.stroke, s.zu_dot, s.tyre_defl, s.zs_dot)",
-        (QC_RIG,),
+        (f"{QC_RIG}::test_lqr_on_the_rig_has_the_closed_form_cost",),
     ),
     Mutant(
         "ctrl-mixed-mode-inverted",
@@ -428,7 +428,7 @@ MUTANTS: list[Mutant] = [
         KERNELS,
         "max(((cst[c, 0] + cst[c, 1] * q) + cst[c, 2] * q_rate) + rim, 0.0)",
         "((cst[c, 0] + cst[c, 1] * q) + cst[c, 2] * q_rate) + rim",
-        (TYRE,),
+        (f"{TYRE}::test_tyre_load_is_never_negative_and_the_stops_are_counted",),
     ),
     Mutant(
         "plant-treads-not-seated",
@@ -500,7 +500,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/road/envelope.py",
         "    src = dilate_segment_y(z - ref, width, dy)",
         "    src = z - ref",
-        (TYRE_ENVELOPE,),
+        (f"{TYRE_ENVELOPE}::test_the_rigid_disc_climbs_a_step_on_its_arc_across_its_width",),
     ),
     Mutant(
         "tyre-enveloping-is-rigid",
@@ -525,7 +525,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/car/linear.py",
         "    k[2, 2] -= info.sprung_mass * info.gravity * h_roll",
         "    k[2, 2] -= 0.0",
-        (VEHICLE,),
+        (f"{VEHICLE}::test_roll_frequency_matches_the_7dof_car_with_the_same_roll_axis",),
     ),
     Mutant(
         "vehicle-qc-ms-keeps-tread",
@@ -533,7 +533,7 @@ MUTANTS: list[Mutant] = [
         VEHICLE_PY,
         "m_s = (self.f_z0 - (self.m_u + self.m_below) * self.gravity) / self.gravity",
         "m_s = (self.f_z0 - self.m_u * self.gravity) / self.gravity",
-        (VEHICLE,),
+        (f"{VEHICLE}::test_corner_quarter_cars_share_out_the_sprung_mass",),
     ),
     Mutant(
         "vehicle-f_z0-no-below-mass",
@@ -801,7 +801,7 @@ MUTANTS: list[Mutant] = [
         QC_PY,
         '"gh": (0.0, -c_a),',
         '"gh": (0.0, c_a),',
-        (QUARTER, QC_RIG),
+        (f"{QC_RIG}::test_rig_matches_analytic_frequency_response[gh]",),
     ),
     Mutant(
         "qc-body-resonance-no-tyre",
@@ -903,7 +903,7 @@ MUTANTS: list[Mutant] = [
         KERNELS,
         "        -g_y * inv,\n",
         "        g_y * inv,\n",
-        ("tests/test_vehicle_contact.py",),
+        ("tests/test_vehicle_contact.py::test_patch_normals_and_a_plan_at_one_lateral_position",),
     ),
     Mutant(
         "plant-sensors-not-refreshed",
@@ -919,7 +919,9 @@ MUTANTS: list[Mutant] = [
         KERNELS,
         "        return h + g[5], sy * (0.5 / g[4]), 0.0\n",
         "        return h, sy * (0.5 / g[4]), 0.0\n",
-        ("tests/test_vehicle_contact.py",),
+        (
+            "tests/test_vehicle_contact.py::test_wheel_centres_follow_full_radius_wheels_within_1mm_rms",
+        ),
     ),
     Mutant(
         "contact-tandem-offset-dropped",
@@ -927,7 +929,7 @@ MUTANTS: list[Mutant] = [
         KERNELS,
         "return 0.5 * ((ha + g[5]) + (hb + g[5])), ",
         "return 0.5 * (ha + hb), ",
-        (TYRE_ENVELOPE,),
+        (f"{TYRE_ENVELOPE}::test_wheel_centres_ride_the_tandem_over_a_pothole[1.0]",),
     ),
     Mutant(
         "law-names-case-sensitive",
@@ -999,7 +1001,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/metrics/records.py",
         "    rows_scored = _scored_rows(path, header, rows) if scored else slice(None)\n",
         "    rows_scored = slice(None)\n",
-        (CLI_METRICS,),
+        (f"{CLI_METRICS}::test_a_run_trace_scores_as_the_run_did",),
     ),
     Mutant(
         "metrics-time-column-not-found",
@@ -1007,7 +1009,7 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/metrics/records.py",
         'TIME_COLUMNS = ("t", "t_s")',
         'TIME_COLUMNS = ("t",)',
-        (CLI_METRICS,),
+        (f"{CLI_METRICS}::test_a_run_trace_scores_as_the_run_did",),
     ),
     Mutant(
         "plot-columns-endpoints",
@@ -1095,7 +1097,9 @@ MUTANTS: list[Mutant] = [
         "src/unsprung/control/loop.py",
         "for block in blocks if k % hold == 0 else ():",
         "for block in blocks:",
-        ("tests/test_sensing.py",),
+        (
+            "tests/test_sensing.py::test_the_law_holds_its_force_between_updates_at_its_control_rate",
+        ),
     ),
     Mutant(
         "h2-filter-reads-the-tyre",
@@ -1551,7 +1555,7 @@ MUTANTS: list[Mutant] = [
         KERNELS,
         "    if q <= cst[c, 7]:\n        return 0.0\n",
         "",
-        (TYRE,),
+        (f"{TYRE}::test_a_hanging_tread_carries_exactly_nothing_even_as_recorded",),
     ),
     Mutant(
         "slip-share-any-wheel-mean",
