@@ -35,30 +35,35 @@ def test_the_bench_counts_physics_steps_not_recorded_rows():
     assert physics_steps(rows) == steps and steps == 2 * rows  # 0.5 ms under 1 ms
 
 
-def test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends():
+def test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends(monkeypatch):
     # the plugin times the plane step when a task enters and leaves "executing", not on the
     # worker's other transitions (a task is "waiting", "ready", "executing", "memory",
-    # "released" in a worker), and each timing is a bare plane step as the bench's limit
-    # times it in the main process
+    # "released" in a worker), and each timing steps the bare plane car its steps from a
+    # rolling start, as the bench's limit does in the main process (the steps are counted,
+    # not timed: a test's timings move with the host's load)
     from types import SimpleNamespace
 
-    from unsprung.study.bench.limit import plane_step_us
+    import unsprung.study.bench.limit as limit
     from unsprung.study.bench.sweep import PlaneClock, _clock_samples
 
+    stepped = []
+
+    def counted(model, data, n):
+        stepped.append((n, float(data.qvel[0])))
+        limit_steps(model, data, n)
+
+    limit_steps = limit.mj_steps
+    monkeypatch.setattr(limit, "mj_steps", counted)
     clock = PlaneClock(steps=400)
     clock.setup(None)
     life = ["waiting", "ready", "executing", "memory", "released"]
     for key in ("a", "b"):
         for start, finish in itertools.pairwise(life):
             clock.transition(key, start, finish)
-    assert len(clock.samples) == 4
+    assert len(clock.samples) == 4 and all(us > 0 for us in clock.samples)
+    assert stepped == [(400, limit.SPEED_KMH / 3.6)] * 4
     worker = SimpleNamespace(plugins={PlaneClock.name: clock})
     assert _clock_samples(worker) == clock.samples
-    # the same step: within a factor 2, what this host's speed moves by between two
-    # timings a second apart (30 and 45 µs have been read within a minute)
-    here = plane_step_us(n=400, repeats=1)
-    for us in clock.samples:
-        assert 0.5 * here < us < 2.0 * here, (us, here)
 
 
 def test_the_scaling_bench_counts_physics_steps():
