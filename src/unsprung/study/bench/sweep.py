@@ -6,8 +6,8 @@
   car-steps at the bare plane step's cost, shared over the cores. The plane step is timed
   in each worker process as it takes and ends each batch (:class:`PlaneClock`), so that the
   limit is of the cores and the minutes the batches ran on: on this host one core's plane
-  step has read 30 µs while the other's read 45, and either moves between the two levels
-  within a minute, so a step timed in the main process before and after the sweep (kept as
+  step has read 36 µs while the other's read 45, and one process 30 or 45 µs a minute
+  apart, so a step timed in the main process before and after the sweep (kept as
   ``sweep_bracket_plane_us``) samples one core at two instants.
 - ``compile_s``: what numba's compilation of the plant's per-step kernels adds to the
   first run after an install: a short run (the 10 m bump road at 60 km/h) in a fresh
