@@ -1373,10 +1373,10 @@ MUTANTS: list[Mutant] = [
     ),
     Mutant(
         "plane-clock-times-no-steps",
-        "the plane clock divides by its steps without stepping the car",
+        "the plane clock times one step, not its steps",
         "src/unsprung/study/bench/sweep.py",
-        "mj_steps(self.model, data, self.steps)",
-        "mj_steps(self.model, data, 1)",
+        "return plane_step_us(self.steps, 1, self.model)",
+        "return plane_step_us(1, 1, self.model)",
         (
             "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends",
         ),

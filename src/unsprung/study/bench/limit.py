@@ -50,11 +50,14 @@ def mj_steps(model, data, n: int) -> None:
         mujoco.mj_step(model, data)
 
 
-def plane_step_us(n: int = 2000, repeats: int = 3) -> float:
-    """The bare plane step (µs, the median of ``repeats`` runs of ``n`` steps)."""
-    from unsprung.car.vehicle import build_car
+def plane_step_us(n: int = 2000, repeats: int = 3, plane=None) -> float:
+    """The bare plane step (µs, the median of ``repeats`` runs of ``n`` steps) of the car
+    ``plane`` (the model file's, built here if not given), rolling from
+    :func:`rolling_data`'s start."""
+    if plane is None:
+        from unsprung.car.vehicle import build_car
 
-    plane, _ = build_car()
+        plane, _ = build_car()
     data = rolling_data(plane, SPEED_KMH / 3.6)
     return 1e6 * median_time(lambda: mj_steps(plane, data, n), repeats) / n
 

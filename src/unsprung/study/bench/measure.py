@@ -224,10 +224,11 @@ print('WORKERS', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
         return out
     lines, plane_us = bracketed(lambda: _child(code))
     result = next(line for line in lines if line.startswith("RESULT")).split()
+    wall, steps = float(result[1]), physics_steps(int(result[2]))
     out.update(
-        compare_wall_s=float(result[1]),
-        compare_sim_steps=physics_steps(int(result[2])),
-        compare_steps_per_s=physics_steps(int(result[2])) / float(result[1]),
+        compare_wall_s=wall,
+        compare_sim_steps=steps,
+        compare_steps_per_s=steps / wall,
         compare_bytes=int(result[3]),
         compare_largest_file_bytes=int(result[4]),
         compare_peak_rss_mb=int(lines[-1]) / 1024.0,

@@ -103,12 +103,9 @@ class PlaneClock(WorkerPlugin):
             self.samples.append(self.plane_us())
 
     def plane_us(self) -> float:
-        from unsprung.study.bench.limit import SPEED_KMH, mj_steps, rolling_data
+        from unsprung.study.bench.limit import plane_step_us
 
-        data = rolling_data(self.model, SPEED_KMH / 3.6)
-        t = time.perf_counter()
-        mj_steps(self.model, data, self.steps)
-        return 1e6 * (time.perf_counter() - t) / self.steps
+        return plane_step_us(self.steps, 1, self.model)
 
 
 def _clock_samples(dask_worker) -> list[float]:
