@@ -147,6 +147,9 @@ ISO2631 = "tests/test_iso2631.py"
 TANDEM_POTHOLE = "tests/test_tyre_envelope.py::test_wheel_centres_ride_the_tandem_over_a_pothole"
 
 LAWS = "src/unsprung/control/laws.py"
+LAW_KERNELS = "src/unsprung/control/law_kernels.py"
+LOOP_PY = "src/unsprung/control/loop.py"
+LAW_KERNEL_TESTS = "tests/test_law_kernels.py"
 CONTROLLERS = "src/unsprung/control/controllers.py"
 REGISTRY = "src/unsprung/control/registry.py"
 PLANT = "src/unsprung/car/plant.py"
@@ -215,6 +218,71 @@ MUTANTS: list[Mutant] = [
         "SEATED_M = 1e-9",
         "SEATED_M = 1e-3",
         (f"{GEROTEK_TRACE}[10.0-gerotek_potholes]",),
+    ),
+    # --- the compiled laws ---------------------------------------------------------------------
+    Mutant(
+        "law-kernel-corner-0-row",
+        "every corner runs with the first corner's parameters (c_a, c_s, gains, crossovers)",
+        LAW_KERNELS,
+        "k, params[i, c], zs_dot[i, c]",
+        "k, params[i, 0], zs_dot[i, c]",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
+        "law-kernel-frs-mode-inverted",
+        "the compiled FRS records SH where it applies UNS and back",
+        LAW_KERNELS,
+        "return -c_a * (zs_dot if sh else zu_dot), 0 if sh else 1",
+        "return -c_a * (zs_dot if sh else zu_dot), 1 if sh else 0",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
+        "law-kernel-semi-active-mode-kept",
+        "a compiled semi-active law leaves its mode as it was (never c_max)",
+        LAW_KERNELS,
+        "return f, 1 if f != 0.0 else 0",
+        "return f, -1",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
+        "law-kernel-lqr-gains-swapped",
+        "the compiled LQR applies the body-velocity gain to the stroke and back",
+        LAW_KERNELS,
+        "-(k0 * stroke + k1 * zs_dot + k2 * tyre_defl + k3 * zu_dot)",
+        "-(k1 * stroke + k0 * zs_dot + k2 * tyre_defl + k3 * zu_dot)",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
+        "law-kernel-clip-not-capped",
+        "the semi-active hybrid's damping is not capped at c_max (more than the damper has)",
+        LAW_KERNELS,
+        "return -_minimum(_maximum(c_ctrl, 0.0), c_a) * stroke_dot",
+        "return -_maximum(c_ctrl, 0.0) * stroke_dot",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
+        "law-kernel-frs-pads-count",
+        "a +inf pad counts as a crossover the vibration is faster than",
+        LAW_KERNELS,
+        "        if acc2 > p[j] * vel2:",
+        "        if not acc2 <= p[j] * vel2:",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
+        "compiled-law-inherited",
+        "a subclass of a compiled law runs the kernel, not its own force",
+        CONTROLLERS,
+        'if type(self).__dict__.get("kernel_law") is None:',
+        "if self.kernel_law is None:",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
+        "loop-compiled-laws-unsensed",
+        "the loop's compiled laws read a state the plant never fills",
+        LOOP_PY,
+        "    sensed = plant.state  # the plant fills it in place",
+        "    sensed = CornerState.zeros(plant.n_sim, plant.n_corner)",
+        (LAW_KERNEL_TESTS,),
     ),
     # --- control laws, controllers, registry --------------------------------------------------
     Mutant(
@@ -308,33 +376,33 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "ctrl-sa-sh-add-velocity",
         "Skyhook ADD controller feeds the body velocity where eq. 3.9 needs its acceleration",
-        CONTROLLERS,
-        "laws.sa_skyhook_add(s.zs_ddot, s.stroke_dot, self.c_a)",
-        "laws.sa_skyhook_add(s.zs_dot, s.stroke_dot, self.c_a)",
+        LAW_KERNELS,
+        "f = -(c_a if zs_ddot * stroke_dot > 0 else 0.0) * stroke_dot",
+        "f = -(c_a if zs_dot * stroke_dot > 0 else 0.0) * stroke_dot",
         (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "ctrl-sa-gh-add-body-acc",
         "Groundhook ADD controller feeds the body acceleration instead of the hub's (eq. 3.15)",
-        CONTROLLERS,
-        "laws.sa_groundhook_add(s.zu_ddot, s.stroke_dot, self.c_a)",
-        "laws.sa_groundhook_add(s.zs_ddot, s.stroke_dot, self.c_a)",
+        LAW_KERNELS,
+        "f = -(c_a if -zu_ddot * stroke_dot > 0 else 0.0) * stroke_dot",
+        "f = -(c_a if -zs_ddot * stroke_dot > 0 else 0.0) * stroke_dot",
         (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "ctrl-sa-mixed-hz-as-rad",
         "mixed Skyhook-ADD uses f_alpha in Hz as a rad/s selector frequency",
         CONTROLLERS,
-        'omega = 2 * np.pi * self.params["f_alpha_hz"]',
-        'omega = self.params["f_alpha_hz"]',
+        'return 2 * np.pi * self.params["f_alpha_hz"], None',
+        'return self.params["f_alpha_hz"], None',
         (LAW_TABLES, CONTROL),
     ),
     Mutant(
         "ctrl-lqr-state-order",
         "LQR multiplies the zs' gain by zu' and the zu' gain by zs' (state order)",
-        CONTROLLERS,
-        "x = (s.stroke, s.zs_dot, s.tyre_defl, s.zu_dot)",
-        "x = (s.stroke, s.zu_dot, s.tyre_defl, s.zs_dot)",
+        LAW_KERNELS,
+        "-(k0 * stroke + k1 * zs_dot + k2 * tyre_defl + k3 * zu_dot)",
+        "-(k0 * stroke + k1 * zu_dot + k2 * tyre_defl + k3 * zs_dot)",
         (f"{QC_RIG}::test_lqr_on_the_rig_has_the_closed_form_cost",),
     ),
     Mutant(

@@ -2,6 +2,8 @@
 
 - :mod:`~unsprung.control.state`: :class:`CornerState`, the corner signals every law reads;
 - :mod:`~unsprung.control.laws`: the laws as functions of corner-state arrays;
+- :mod:`~unsprung.control.law_kernels`: the built-in laws compiled (numba), one call per
+  control step for every car whose law has a compiled form;
 - :mod:`~unsprung.control.controllers`: the laws as objects with parameters and state;
 - :mod:`~unsprung.control.estimators`: the STFT frequency estimator;
 - :mod:`~unsprung.control.lqr`: the LQR design;

@@ -39,6 +39,11 @@ class Controller:
 
     name = ""
     mode_names: tuple[str, ...] = ("on",)
+    #: The name of the law's kind in :mod:`unsprung.control.law_kernels` (``"SKYHOOK"``) if
+    #: the class runs a compiled law. Read from the class itself, never inherited
+    #: (:meth:`compiled`): a subclass, which may change the law, is called through its
+    #: ``force``.
+    kernel_law: str | None = None
 
     def __init__(self, corners: Sequence[QuarterCar], **params):
         if not corners:
@@ -70,6 +75,7 @@ class Controller:
         self.f_est = np.empty(shape) if f_est is None else f_est
         self.mode[...] = 0
         self.f_est[...] = np.nan
+        self._kernel_table = None  # built at the first compiled call, for n_sim rows
 
     def __call__(self, s: CornerState) -> np.ndarray:
         return self.force(s)
@@ -77,46 +83,104 @@ class Controller:
     def force(self, s: CornerState) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def law_parameters(self) -> tuple[float, np.ndarray | None]:
+        """A compiled law's ``alpha`` and its own parameter columns per corner (n_corner, k),
+        after ``c_a`` and ``c_s`` (:func:`unsprung.control.law_kernels.parameter_rows`)."""
+        return 0.0, None
+
+    def compiled(self) -> tuple[int, np.ndarray] | None:
+        """``(kind, parameter rows (n_corner, n_params))`` if the control loop may run this
+        controller as :func:`unsprung.control.law_kernels.law_forces` (its class declares
+        ``kernel_law`` itself), else None."""
+        if type(self).__dict__.get("kernel_law") is None:
+            return None
+        return self._kernel_row()
+
+    def _kernel_row(self) -> tuple[int, np.ndarray]:
+        from unsprung.control import law_kernels
+
+        alpha, extra = self.law_parameters()
+        rows = law_kernels.parameter_rows(self.c_a, self.c_s, alpha, extra)
+        return getattr(law_kernels, self.kernel_law), rows
+
+    def kernel_force(self, s: CornerState) -> np.ndarray:
+        """The force of the compiled law ``kernel_law`` on ``s`` (and its mode, into
+        ``mode``): what the control loop computes for this controller's block."""
+        if self._kernel_table is None:
+            from unsprung.control.law_kernels import law_forces
+
+            kind, rows = self._kernel_row()
+            kinds = np.full(self.n_sim, kind, dtype=np.int64)
+            self._kernel_table = (law_forces, kinds, np.repeat(rows[None], self.n_sim, axis=0))
+        law_forces, kind, params = self._kernel_table
+        f = np.empty(s.zs_dot.shape)
+        law_forces(kind, params, s.zs_dot, s.zs_ddot, s.zu_dot, s.zu_ddot, s.stroke,
+                   s.stroke_dot, s.tyre_defl, f, self.mode)  # fmt: skip
+        return f
+
+
+# The built-in laws below run compiled (unsprung.control.law_kernels; each kind's formula is
+# the numpy form in unsprung.control.laws named in its docstring).
+
 
 class Passive(Controller):
+    """No force."""
+
     mode_names = ("passive",)
+    kernel_law = "PASSIVE"
 
     def force(self, s):
-        return np.zeros_like(s.zs_dot)
+        return self.kernel_force(s)
 
 
 class ActiveSkyhook(Controller):
+    """Active Skyhook, :func:`unsprung.control.laws.skyhook`."""
+
     mode_names = ("SH",)
+    kernel_law = "SKYHOOK"
 
     def force(self, s):
-        return laws.skyhook(s.zs_dot, self.c_a)
+        return self.kernel_force(s)
 
 
 class ActiveGroundhook(Controller):
+    """Active Groundhook, :func:`unsprung.control.laws.groundhook`."""
+
     mode_names = ("GH",)
+    kernel_law = "GROUNDHOOK"
 
     def force(self, s):
-        return laws.groundhook(s.zu_dot, self.c_a)
+        return self.kernel_force(s)
 
 
 class ActiveHybrid(Controller):
+    """Active hybrid, :func:`unsprung.control.laws.hybrid`."""
+
     mode_names = ("hybrid",)
+    kernel_law = "HYBRID"
 
     def force(self, s):
-        return laws.hybrid(s.zs_dot, s.zu_dot, self.c_a, self.params["alpha"])
+        return self.kernel_force(s)
+
+    def law_parameters(self):
+        return self.params["alpha"], None
 
 
 class UnsprungNegativeSkyhook(Controller):
+    """Unsprung Negative Skyhook, :func:`unsprung.control.laws.uns`."""
+
     mode_names = ("UNS",)
+    kernel_law = "UNS"
 
     def force(self, s):
-        return laws.uns(s.zu_dot, self.c_a)
+        return self.kernel_force(s)
 
 
 class LQR(Controller):
     """Full-state LQR per corner, each designed on that corner's quarter car."""
 
     mode_names = ("LQR",)
+    kernel_law = "LQR"  # −(k₀·stroke + k₁·ż_s + k₂·tyre deflection + k₃·ż_u)
 
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
@@ -126,9 +190,10 @@ class LQR(Controller):
         self.gains = np.array([d.k for d in self.designs])  # (n_corner, 4)
 
     def force(self, s):
-        k = self.gains
-        x = (s.stroke, s.zs_dot, s.tyre_defl, s.zu_dot)
-        return -(k[:, 0] * x[0] + k[:, 1] * x[1] + k[:, 2] * x[2] + k[:, 3] * x[3])
+        return self.kernel_force(s)
+
+    def law_parameters(self):
+        return 0.0, self.gains
 
 
 class H2(Controller):
@@ -218,47 +283,88 @@ class SemiActive(Controller):
 
 
 class SASkyhook2State(SemiActive):
+    """Eq. 3.7, :func:`unsprung.control.laws.sa_skyhook_2state`."""
+
+    kernel_law = "SA_SKYHOOK_2STATE"
+
     def compute(self, s):
-        return laws.sa_skyhook_2state(s.zs_dot, s.stroke_dot, self.c_a)
+        return self.kernel_force(s)
 
 
 class SASkyhookLinear(SemiActive):
+    """Eq. 3.8, :func:`unsprung.control.laws.sa_skyhook_linear`."""
+
+    kernel_law = "SA_SKYHOOK_LINEAR"
+
     def compute(self, s):
-        return laws.sa_skyhook_linear(
-            s.zs_dot, s.stroke_dot, self.c_s, self.c_a, self.params["alpha"]
-        )
+        return self.kernel_force(s)
+
+    def law_parameters(self):
+        return self.params["alpha"], None
 
 
 class SASkyhookADD(SemiActive):
+    """Eq. 3.9, :func:`unsprung.control.laws.sa_skyhook_add`."""
+
+    kernel_law = "SA_SKYHOOK_ADD"
+
     def compute(self, s):
-        return laws.sa_skyhook_add(s.zs_ddot, s.stroke_dot, self.c_a)
+        return self.kernel_force(s)
 
 
 class SAGroundhook2State(SemiActive):
+    """Eq. 3.13, :func:`unsprung.control.laws.sa_groundhook_2state`."""
+
+    kernel_law = "SA_GROUNDHOOK_2STATE"
+
     def compute(self, s):
-        return laws.sa_groundhook_2state(s.zu_dot, s.stroke_dot, self.c_a)
+        return self.kernel_force(s)
 
 
 class SAGroundhookLinear(SemiActive):
+    """Eq. 3.14 made dissipative, :func:`unsprung.control.laws.sa_groundhook_linear`."""
+
+    kernel_law = "SA_GROUNDHOOK_LINEAR"
+
     def compute(self, s):
-        p = self.params
-        return laws.sa_groundhook_linear(s.zu_dot, s.stroke_dot, self.c_s, self.c_a, p["alpha"])
+        return self.kernel_force(s)
+
+    def law_parameters(self):
+        return self.params["alpha"], None
 
 
 class SAGroundhookADD(SemiActive):
+    """Eq. 3.15, :func:`unsprung.control.laws.sa_groundhook_add`."""
+
+    kernel_law = "SA_GROUNDHOOK_ADD"
+
     def compute(self, s):
-        return laws.sa_groundhook_add(s.zu_ddot, s.stroke_dot, self.c_a)
+        return self.kernel_force(s)
 
 
 class SAHybrid(SemiActive):
+    """Eqs. 3.16–3.19, :func:`unsprung.control.laws.sa_hybrid`."""
+
+    kernel_law = "SA_HYBRID"
+
     def compute(self, s):
-        return laws.sa_hybrid(s.zs_dot, s.zu_dot, s.stroke_dot, self.c_a, self.params["alpha"])
+        return self.kernel_force(s)
+
+    def law_parameters(self):
+        return self.params["alpha"], None
 
 
 class SAMixedSkyhookADD(SemiActive):
+    """Eq. 4.7, :func:`unsprung.control.laws.sa_mixed_sh_add` (the selector at
+    ``f_alpha_hz``)."""
+
+    kernel_law = "SA_MIXED_SH_ADD"
+
     def compute(self, s):
-        omega = 2 * np.pi * self.params["f_alpha_hz"]
-        return laws.sa_mixed_sh_add(s.zs_dot, s.zs_ddot, s.stroke_dot, self.c_a, omega)
+        return self.kernel_force(s)
+
+    def law_parameters(self):
+        return 2 * np.pi * self.params["f_alpha_hz"], None
 
 
 def corner_crossovers(corners: Sequence[QuarterCar], given: Sequence[float] | None) -> np.ndarray:
@@ -304,9 +410,17 @@ class MixedSkyhookUNS(Controller):
 class FRSMixed(MixedSkyhookUNS):
     """Mixed SH/UNS with three frequency-range selectors (eq. 4.16 as docs/conventions.md reads)."""
 
+    kernel_law = "FRS"  # laws.frs_selects_skyhook_omega2, then SH or UNS as force() below
+
     def __init__(self, corners, **params):
         super().__init__(corners, **params)
         self._omega2 = (2 * np.pi * self.crossovers) ** 2  # (rad/s)², once
+
+    def force(self, s):
+        return self.kernel_force(s)
+
+    def law_parameters(self):
+        return 0.0, self._omega2
 
     def select_skyhook(self, s):
         return laws.frs_selects_skyhook_omega2(s.zs_dot, s.zs_ddot, self._omega2)

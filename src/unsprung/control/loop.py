@@ -7,13 +7,16 @@ physics by the number of physics steps per control step::
 
     for k in range(n_control):
         state = plant.sense()            # CornerState (n_sim, n_corner), filled in place
-        for group in groups:             # each controller owns a contiguous block of sims
+        compiled.forces(state, f_c)      # every built-in law with a compiled form, one call
+        for group in python_groups:      # each other controller owns a contiguous block
             f_c[group.rows] = group.controller(group.state)
         plant.actuate(f_c)
         plant.advance(k)                 # physics steps, inputs, checks, recording
 
 Controllers see views of the plant's state arrays (made once, never copied), so the Python
-cost per control step is one call per controller, not one per simulation.
+cost per control step is one call for the compiled laws (:mod:`unsprung.control.law_kernels`)
+and one per other controller (a law of one's own, the STFT and H2 laws, the preview laws),
+not one per simulation.
 """
 
 from __future__ import annotations
@@ -108,10 +111,14 @@ def run_closed_loop(
     if np.any(covered != 1):
         raise ValueError("every simulation must be driven by exactly one controller")
     f_c = np.zeros((plant.n_sim, plant.n_corner))
-    blocks = [[g.controller, g.rows, g.state] for g in groups]
+    compiled = compiled_laws(groups, plant.n_sim, plant.n_corner)
+    blocks = [[g.controller, g.rows, g.state] for g in groups if g.controller.compiled() is None]
     report = max(1, n_control // n_reports) if progress else n_control + 1
+    sensed = plant.state  # the plant fills it in place
     for k in range(n_control):
         plant.sense()
+        if compiled is not None and k % hold == 0:  # every built-in law's force, one call
+            compiled.forces(sensed, f_c, plant.mode)
         for block in blocks if k % hold == 0 else ():  # between updates the force is held
             controller, rows, state = block
             try:
@@ -126,6 +133,44 @@ def run_closed_loop(
         plant.advance(k)
         if k % report == report - 1:
             progress((k + 1) / n_control)
+
+
+@dataclass
+class CompiledLaws:
+    """The built-in laws of a batch as one table for
+    :func:`unsprung.control.law_kernels.law_forces`: each simulation's law ``kind`` (-1 for
+    one whose controller is called) and parameter rows ``params`` (n_sim, n_corner, n)."""
+
+    kind: np.ndarray
+    params: np.ndarray
+
+    def __post_init__(self):
+        from unsprung.control.law_kernels import law_forces  # numba: not at the CLI's start
+
+        self._law_forces = law_forces
+
+    def forces(self, s: CornerState, f_c: np.ndarray, mode: np.ndarray) -> None:
+        """Each compiled simulation's force into ``f_c`` and mode into ``mode``."""
+        self._law_forces(self.kind, self.params, s.zs_dot, s.zs_ddot, s.zu_dot, s.zu_ddot,
+                         s.stroke, s.stroke_dot, s.tyre_defl, f_c, mode)  # fmt: skip
+
+
+def compiled_laws(
+    groups: Sequence[ControllerGroup], n_sim: int, n_corner: int
+) -> CompiledLaws | None:
+    """The table of the groups whose controller runs compiled
+    (:meth:`~unsprung.control.controllers.Controller.compiled`), or None if none does."""
+    rows = [(g.rows, g.controller.compiled()) for g in groups]
+    rows = [(r, law) for r, law in rows if law is not None]
+    if not rows:
+        return None
+    width = max(law[1].shape[1] for _, law in rows)
+    kind = np.full(n_sim, -1, dtype=np.int64)
+    params = np.full((n_sim, n_corner, width), np.inf)  # +inf pads (law_kernels)
+    for r, (k, p) in rows:
+        kind[r] = k
+        params[r, :, : p.shape[1]] = p
+    return CompiledLaws(kind, params)
 
 
 def _no_force(state: CornerState) -> np.ndarray:

@@ -1,0 +1,167 @@
+"""The compiled built-in laws (unsprung.control.law_kernels) against their numpy forms.
+
+The reference for each law is its numpy form in unsprung.control.laws (tested against the
+thesis's closed forms in test_control.py), evaluated here on the same state; the kernel is
+written operation for operation as that form, so the forces must be the same numbers, not
+close ones (``np.array_equal``: a +0 and a -0 force count as equal, they push alike).
+"""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from unsprung.control import CornerState, build_controller, laws
+from unsprung.control.controllers import ActiveSkyhook
+from unsprung.control.law_kernels import law_forces
+from unsprung.control.loop import ControllerGroup, assign, compiled_laws
+from unsprung.linear.quarter_car import IWM
+from unsprung.quarter.inputs import bump
+from unsprung.quarter.rig import simulate_quarter_car
+
+# four corners that differ in c_s and c_a, so a law that read corner 0's row for every corner
+# (or c_s for c_a) gives other forces
+CORNERS = [
+    IWM,
+    replace(IWM, c_s=IWM.c_s * 1.3, c_a=IWM.c_a * 0.7),
+    replace(IWM, c_s=IWM.c_s * 1.2, c_a=IWM.c_a * 0.9),
+    replace(IWM, c_s=IWM.c_s * 1.1, c_a=IWM.c_a * 0.8),
+]
+
+
+def _state(n: int, seed: int) -> CornerState:
+    """Random corner states with the edge cases the laws branch on: zero stroke velocity,
+    zero body velocity (the FRS ratio's limit), and a body at rest."""
+    rng = np.random.default_rng(seed)
+    s = CornerState(*(rng.normal(scale=2.0, size=(n, 4)) for _ in range(7)))
+    for i, field in ((0, "stroke_dot"), (1, "zs_dot"), (2, "zs_dot"), (2, "zs_ddot"),
+                     (3, "zu_dot")):  # fmt: skip
+        getattr(s, field)[i % n] = 0.0
+    return s
+
+
+def _reference(name: str, ctrl, s: CornerState) -> tuple[np.ndarray, np.ndarray]:
+    """The numpy form's force and mode of law ``name`` (built as ``ctrl``) on ``s``."""
+    c_a, c_s, p = ctrl.c_a, ctrl.c_s, ctrl.params
+    zero_mode = np.zeros(s.zs_dot.shape, dtype=np.int8)
+    active = {
+        "passive": lambda: np.zeros_like(s.zs_dot),
+        "sh": lambda: laws.skyhook(s.zs_dot, c_a),
+        "gh": lambda: laws.groundhook(s.zu_dot, c_a),
+        "hybrid": lambda: laws.hybrid(s.zs_dot, s.zu_dot, c_a, p.get("alpha")),
+        "uns": lambda: laws.uns(s.zu_dot, c_a),
+        "lqr": lambda: (
+            -(
+                ctrl.gains[:, 0] * s.stroke
+                + ctrl.gains[:, 1] * s.zs_dot
+                + ctrl.gains[:, 2] * s.tyre_defl
+                + ctrl.gains[:, 3] * s.zu_dot
+            )
+        ),
+    }
+    if name in active:
+        return active[name](), zero_mode
+    if name.startswith("frs"):
+        sh = laws.frs_selects_skyhook(s.zs_dot, s.zs_ddot, ctrl.crossovers)
+        f = np.where(sh, laws.skyhook(s.zs_dot, c_a), laws.uns(s.zu_dot, c_a))
+        return f, (~sh).astype(np.int8)
+    sd = s.stroke_dot
+    semi = {
+        "sa-sh-2state": lambda: laws.sa_skyhook_2state(s.zs_dot, sd, c_a),
+        "sa-sh-linear": lambda: laws.sa_skyhook_linear(s.zs_dot, sd, c_s, c_a, p["alpha"]),
+        "sa-sh-add": lambda: laws.sa_skyhook_add(s.zs_ddot, sd, c_a),
+        "sa-gh-2state": lambda: laws.sa_groundhook_2state(s.zu_dot, sd, c_a),
+        "sa-gh-linear": lambda: laws.sa_groundhook_linear(s.zu_dot, sd, c_s, c_a, p["alpha"]),
+        "sa-gh-add": lambda: laws.sa_groundhook_add(s.zu_ddot, sd, c_a),
+        "sa-hybrid": lambda: laws.sa_hybrid(s.zs_dot, s.zu_dot, sd, c_a, p["alpha"]),
+        "sa-mixed-sh-add": lambda: laws.sa_mixed_sh_add(
+            s.zs_dot, s.zs_ddot, sd, c_a, 2 * np.pi * p["f_alpha_hz"]
+        ),
+    }
+    f = semi[name]()
+    return f, (f != 0.0).astype(np.int8)
+
+
+COMPILED = [
+    "passive", "sh", "gh", "hybrid", "uns", "lqr", "frs", "frs-qc", "sa-sh-2state",
+    "sa-sh-linear", "sa-sh-add", "sa-gh-2state", "sa-gh-linear", "sa-gh-add", "sa-hybrid",
+    "sa-mixed-sh-add",
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("name", COMPILED)
+def test_each_compiled_law_gives_its_numpy_forms_forces_and_modes(name):
+    ctrl = build_controller(name, CORNERS)
+    assert ctrl.compiled() is not None, f"{name} should run compiled"
+    s = _state(64, seed=7)
+    ctrl.reset(64, 1e-3)
+    f = ctrl(s)
+    f_ref, mode_ref = _reference(name, ctrl, s)
+    assert np.array_equal(f, f_ref), f"{name}: largest difference {np.max(np.abs(f - f_ref))}"
+    assert np.array_equal(ctrl.mode, mode_ref), name
+    # the laws do not all give zero here (a kernel that wrote nothing would pass above only
+    # for passive)
+    assert name == "passive" or np.count_nonzero(f) > 32
+
+
+def test_a_batch_of_every_kind_in_one_table_gives_each_controllers_own_forces():
+    # one table of laws whose parameter rows differ in width (LQR's gains, FRS's three
+    # crossovers, an FRS with two given ones padded with +inf), two blocks of several cars
+    # and a Python law (STFT) in the middle, which the table must leave alone
+    specs = ["lqr", "sh", ("frs", {"crossovers_hz": [1.5, 9.0]}), "stft", "frs", "sa-hybrid"]
+    ctrls = [build_controller(s, CORNERS) if isinstance(s, str) else build_controller(
+        s[0], CORNERS, **s[1]) for s in specs]  # fmt: skip
+    groups = assign(ctrls, sims_each=5)
+    n = 5 * len(ctrls)
+    mode = np.zeros((n, 4), dtype=np.int8)
+    for g in groups:
+        g.controller.reset(5, 1e-3, mode[g.rows])
+    table = compiled_laws(groups, n, 4)
+    assert table.params.shape[2] == 7  # LQR's row is the widest: c_a, c_s, alpha, 4 gains
+    s = _state(n, seed=11)
+    f_c = np.full((n, 4), 123.0)
+    table.forces(s, f_c, mode)
+    got_mode = mode.copy()
+    for g in groups:
+        if g.controller.compiled() is None:
+            assert np.all(f_c[g.rows] == 123.0), "the table wrote a Python law's rows"
+            continue
+        alone = g.controller(s.rows(g.rows))
+        assert np.array_equal(f_c[g.rows], alone), g.controller.name
+        assert np.array_equal(got_mode[g.rows], mode[g.rows]), g.controller.name
+
+
+def test_each_law_in_the_rig_batch_runs_as_it_runs_alone():
+    # the closed loop's one call for the batch (and its Python blocks between) against each
+    # law in a batch of its own: the same forces, step for step
+    names = ["sh", "stft", "frs", "lqr", "sa-sh-linear", "passive", "sa-mixed-sh-add"]
+    road = bump(total_s=0.6, start_s=0.1)
+    together, _ = simulate_quarter_car(names, road)
+    for i, name in enumerate(names):
+        alone, _ = simulate_quarter_car([name], road)
+        assert np.array_equal(together.f_c[:, i], alone.f_c[:, 0]), name
+        assert np.array_equal(together.mode[:, i], alone.mode[:, 0]), name
+    assert np.max(np.abs(together.f_c[:, 0])) > 1.0  # the bump made SH push
+
+
+def test_a_subclass_of_a_compiled_law_is_called_through_its_own_force():
+    class DoubleSkyhook(ActiveSkyhook):
+        def force(self, s):
+            return 2.0 * super().force(s)
+
+    ctrl = DoubleSkyhook(CORNERS)
+    assert ctrl.compiled() is None  # the loop must call it: its force is not the kernel's
+    group = ControllerGroup(ctrl, slice(0, 3))
+    assert compiled_laws([group], 3, 4) is None
+    s = _state(3, seed=3)
+    ctrl.reset(3, 1e-3)
+    assert np.array_equal(ctrl(s), 2.0 * laws.skyhook(s.zs_dot, ctrl.c_a))
+
+
+def test_an_unknown_law_kind_gives_a_non_finite_force_the_plant_reports():
+    s = _state(2, seed=5)
+    f_c = np.zeros((2, 4))
+    mode = np.zeros((2, 4), dtype=np.int8)
+    law_forces(np.array([99, -1]), np.zeros((2, 4, 3)), s.zs_dot, s.zs_ddot, s.zu_dot,
+               s.zu_ddot, s.stroke, s.stroke_dot, s.tyre_defl, f_c, mode)  # fmt: skip
+    assert np.all(np.isnan(f_c[0])) and np.all(f_c[1] == 0.0)
