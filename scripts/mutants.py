@@ -1436,17 +1436,35 @@ MUTANTS: list[Mutant] = [
         'if "executing" in (start, finish):',
         "if True:",
         (
-            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends",
+            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_ends",
         ),
+    ),
+    Mutant(
+        "plane-clock-samples-at-the-edges",
+        "the plane clock's samples through a batch time the edge's steps",
+        "src/unsprung/study/bench/sweep.py",
+        "self.samples.append(self.plane_us(self.sample_steps))",
+        "self.samples.append(self.plane_us(self.edge_steps))",
+        (
+            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_ends",
+        ),
+    ),
+    Mutant(
+        "batch-sampler-dropped",
+        "a batch never calls its worker's sampler (the sweep's limit timed only at its ends)",
+        "src/unsprung/study/sweep/batch.py",
+        "report = _sampled(worker_reporter(*progress) if progress else None, worker_sampler())",
+        "report = worker_reporter(*progress) if progress else None",
+        ("tests/test_bench.py::test_a_batch_calls_its_workers_sampler_at_each_progress_report",),
     ),
     Mutant(
         "plane-clock-times-no-steps",
         "the plane clock times one step, not its steps",
         "src/unsprung/study/bench/sweep.py",
-        "return plane_step_us(self.steps, 1, self.model)",
+        "return plane_step_us(steps, 1, self.model)",
         "return plane_step_us(1, 1, self.model)",
         (
-            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends",
+            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_ends",
         ),
     ),
     Mutant(
@@ -1733,8 +1751,8 @@ MUTANTS: list[Mutant] = [
         "progress-workers-silent",
         "a sweep's workers report nothing from inside their batches",
         "src/unsprung/study/sweep/batch.py",
-        "report = worker_reporter(*progress) if progress else None",
-        "report = None",
+        "_sampled(worker_reporter(*progress) if progress else None, worker_sampler())",
+        "_sampled(None, worker_sampler())",
         (f"{SWEEP}::test_two_by_two_sweep_on_a_local_cluster",),
     ),
     Mutant(

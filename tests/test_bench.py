@@ -3,6 +3,7 @@
 import csv
 import itertools
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -35,12 +36,15 @@ def test_the_bench_counts_physics_steps_not_recorded_rows():
     assert physics_steps(rows) == steps and steps == 2 * rows  # 0.5 ms under 1 ms
 
 
-def test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends(monkeypatch):
+def test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_ends(
+    monkeypatch,
+):
     # the plugin times the plane step when a task enters and leaves "executing", not on the
     # worker's other transitions (a task is "waiting", "ready", "executing", "memory",
-    # "released" in a worker), and each timing steps the bare plane car its steps from a
-    # rolling start, as the bench's limit does in the main process (the steps are counted,
-    # not timed: a test's timings move with the host's load)
+    # "released" in a worker), and at each call of sample() (a batch's progress reports);
+    # each timing steps the bare plane car its steps from a rolling start, as the bench's
+    # limit does in the main process (the steps are counted, not timed: a test's timings
+    # move with the host's load)
     from types import SimpleNamespace
 
     import unsprung.study.bench.limit as limit
@@ -54,16 +58,51 @@ def test_the_sweep_limit_is_timed_in_the_worker_as_each_batch_starts_and_ends(mo
 
     limit_steps = limit.mj_steps
     monkeypatch.setattr(limit, "mj_steps", counted)
-    clock = PlaneClock(steps=400)
+    clock = PlaneClock(sample_steps=50, edge_steps=400)
     clock.setup(None)
     life = ["waiting", "ready", "executing", "memory", "released"]
     for key in ("a", "b"):
         for start, finish in itertools.pairwise(life):
             clock.transition(key, start, finish)
+            if finish == "executing":
+                clock.sample()
+                clock.sample()
+    assert len(clock.edges) == 4 and all(us > 0 for us in clock.edges)
     assert len(clock.samples) == 4 and all(us > 0 for us in clock.samples)
-    assert stepped == [(400, limit.SPEED_KMH / 3.6)] * 4
+    rolling = limit.SPEED_KMH / 3.6
+    assert stepped == [(400, rolling), (50, rolling), (50, rolling), (400, rolling)] * 2
     worker = SimpleNamespace(plugins={PlaneClock.name: clock})
-    assert _clock_samples(worker) == clock.samples
+    assert _clock_samples(worker) == (clock.samples, clock.edges)
+
+
+def test_a_batch_calls_its_workers_sampler_at_each_progress_report(monkeypatch):
+    # run_batch chains the worker's sampler (the bench's plane clock) after the progress
+    # reporter, at each of the loop's reports; outside a worker there is none
+    import unsprung.car.simulate as simulate_module
+    import unsprung.study.sweep.batch as batch
+    from unsprung.errors import InputError
+    from unsprung.study.bench.sweep import bench_sweep_spec
+    from unsprung.study.sweep.engine import worker_sampler
+    from unsprung.study.sweep.spec import parse_sweep
+
+    assert worker_sampler() is None
+    calls = []
+    monkeypatch.setattr(batch, "worker_sampler", lambda: lambda: calls.append("sample"))
+
+    def reports_twice(cases, vehicle, cfg, progress, vehicle_params=None):
+        progress(0.5, 10)
+        progress(1.0, 20)
+        raise InputError("stopped after two reports")
+
+    monkeypatch.setattr(simulate_module, "simulate_cases", reports_twice)
+    run = dict(parse_sweep(bench_sweep_spec(5), Path("bench.toml")).runs[0])
+    rows = batch.run_batch([run], None)
+    assert calls == ["sample", "sample"] and rows[0]["status"] == "failed"
+    reported = []
+    chained = batch._sampled(lambda share, steps: reported.append(share), lambda: calls.append(1))
+    chained(0.25, 5)
+    assert reported == [0.25] and calls[-1] == 1
+    assert batch._sampled(print, None) is print
 
 
 def test_the_scaling_bench_counts_physics_steps():

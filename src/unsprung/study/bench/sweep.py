@@ -26,6 +26,8 @@ from pathlib import Path
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
+from unsprung.study.sweep.engine import SAMPLER_PLUGIN
+
 #: The sweep the bench and ``scripts/bench_sweep.py`` run.
 SWEEP_ROAD = "gerotek_fatigue"
 SWEEP_SPEED_KMH = 60.0
@@ -77,21 +79,27 @@ def car_steps(sweep) -> int:
 
 
 class PlaneClock(WorkerPlugin):
-    """A Dask worker plugin: the bare plane step (µs), timed in the worker each time a
-    task starts and ends executing, into ``samples``.
+    """A Dask worker plugin: the bare plane step (µs), timed in the worker all through each
+    batch it runs (``samples``) and as each starts and ends executing (``edges``).
 
-    The worker calls ``transition`` on its event-loop thread as it handles a task's
-    transitions, before it hands the task to its executor thread or after the task has
-    returned, so a timing does not overlap the worker's own batch; two timings of 1000 steps
-    take 60–100 ms a batch, about 0.3 % of a bench batch's 20–36 s, inside the wall time.
+    Through a batch: the batch calls :meth:`sample` at each of its progress reports, about
+    50 a batch (:data:`unsprung.study.sweep.engine.SAMPLER_PLUGIN`), in the batch's own
+    thread between two control steps, so a timing never overlaps the batch. At its ends: the
+    worker calls ``transition`` on its event-loop thread before it hands a task to its
+    executor thread and after the task has returned. The host's speed swings within a
+    batch (a batch's ends have read 57–60 µs where 56 timings through it averaged 40), so
+    the limit takes the timings through the batches. ``sample_steps`` × 50 + 2 ×
+    ``edge_steps`` steps take about 0.35 s a batch (1 % of a bench batch), inside the wall.
     """
 
-    name = "unsprung-plane-clock"
+    name = SAMPLER_PLUGIN
     idempotent = True
 
-    def __init__(self, steps: int = 1000):
-        self.steps = steps
+    def __init__(self, sample_steps: int = 100, edge_steps: int = 1000):
+        self.sample_steps = sample_steps
+        self.edge_steps = edge_steps
         self.samples: list[float] = []
+        self.edges: list[float] = []
 
     def setup(self, worker=None) -> None:
         from unsprung.car.vehicle import build_car
@@ -100,29 +108,34 @@ class PlaneClock(WorkerPlugin):
 
     def transition(self, key, start, finish, **kwargs) -> None:
         if "executing" in (start, finish):
-            self.samples.append(self.plane_us())
+            self.edges.append(self.plane_us(self.edge_steps))
 
-    def plane_us(self) -> float:
+    def sample(self) -> None:
+        self.samples.append(self.plane_us(self.sample_steps))
+
+    def plane_us(self, steps: int) -> float:
         from unsprung.study.bench.limit import plane_step_us
 
-        return plane_step_us(self.steps, 1, self.model)
+        return plane_step_us(steps, 1, self.model)
 
 
-def _clock_samples(dask_worker) -> list[float]:
-    return list(dask_worker.plugins[PlaneClock.name].samples)
+def _clock_samples(dask_worker) -> tuple[list[float], list[float]]:
+    clock = dask_worker.plugins[PlaneClock.name]
+    return list(clock.samples), list(clock.edges)
 
 
 def sweep_figures(runs: int = 200) -> dict:
     """The sweep's wall time, car-steps and ratio to MuJoCo's limit: its car-steps at the
-    bare plane step over the cores, the step the mean of those the workers timed as each
-    batch started and ended (``sweep_plane_us``, :class:`PlaneClock`).
+    bare plane step over the cores, the step the mean of those the workers timed all through
+    their batches (``sweep_plane_us``, :class:`PlaneClock`).
 
     The sweep runs through the engine (``run_sweep``) on a local cluster started here as
     the engine starts its own (:func:`unsprung.study.sweep.engine.cluster`, with the
     sweep's worker environment), timed from before the cluster starts, so its start-up
-    counts; the plugin needs a client of its own to be registered and read.
-    ``sweep_bracket_plane_us`` and ``ratio_sweep_to_bracket_limit`` are the same with the
-    step timed in this process just before and after.
+    counts; the plugin needs a client of its own to be registered and read. The same with
+    the step the workers timed as each batch started and ended (``sweep_edge_plane_us``,
+    ``ratio_sweep_to_edge_limit``), and with the step timed in this process just before and
+    after (``sweep_bracket_plane_us``, ``ratio_sweep_to_bracket_limit``).
     """
     from unsprung.study.bench.limit import bracketed
     from unsprung.study.sweep.engine import SWEEP_WORKER_ENV, cluster
@@ -141,28 +154,28 @@ def sweep_figures(runs: int = 200) -> dict:
                 client.register_plugin(PlaneClock())
                 address = client.scheduler.address
                 result = run_sweep(sweep, Path(tmp), scheduler=address, progress=False)
-                samples = [x for xs in client.run(_clock_samples).values() for x in xs]
-            return result, time.perf_counter() - t0, samples
+                clocks = list(client.run(_clock_samples).values())
+            return result, time.perf_counter() - t0, clocks
 
-    (result, wall, samples), bracket_us = bracketed(timed)
+    (result, wall, clocks), bracket_us = bracketed(timed)
     if result.ran != len(sweep.runs) or result.lost:
         raise RuntimeError(f"the bench's sweep lost runs: {result.lost}")
-    if not samples:
+    samples = [x for inside, _ in clocks for x in inside]
+    edges = [x for _, ends in clocks for x in ends]
+    if not samples or not edges:
         raise RuntimeError("the bench's sweep workers timed no plane step")
-    plane_us = sum(samples) / len(samples)
-    limit = steps * plane_us * 1e-6 / cores
-    bracket_limit = steps * bracket_us * 1e-6 / cores
-    return {
-        "sweep_runs": len(sweep.runs),
-        "sweep_car_steps": steps,
-        "sweep_wall_s": wall,
-        "sweep_plane_us": plane_us,
-        "sweep_plane_samples": len(samples),
-        "sweep_limit_s": limit,
-        "ratio_sweep_to_limit": wall / limit,
-        "sweep_bracket_plane_us": bracket_us,
-        "ratio_sweep_to_bracket_limit": wall / bracket_limit,
-    }
+    out = {"sweep_runs": len(sweep.runs), "sweep_car_steps": steps, "sweep_wall_s": wall}
+    for label, plane_us, n in (
+        ("", sum(samples) / len(samples), len(samples)),
+        ("edge_", sum(edges) / len(edges), len(edges)),
+        ("bracket_", bracket_us, 2),
+    ):
+        limit = steps * plane_us * 1e-6 / cores
+        out[f"sweep_{label}plane_us"] = plane_us
+        out[f"sweep_{label}plane_samples"] = n
+        out[f"sweep_{label}limit_s"] = limit
+        out[f"ratio_sweep_to_{label}limit"] = wall / limit
+    return out
 
 
 _FIRST_RUN = """

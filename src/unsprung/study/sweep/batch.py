@@ -16,7 +16,7 @@ from pathlib import Path
 from unsprung.errors import InputError, SimulationError
 from unsprung.metrics.doubt import assess
 from unsprung.road.variant import built
-from unsprung.study.sweep.engine import worker_reporter
+from unsprung.study.sweep.engine import worker_reporter, worker_sampler
 
 
 def kpi_columns() -> tuple[str, ...]:
@@ -65,7 +65,7 @@ def run_batch(
         live = [i for i in range(len(runs)) if i not in errors]
         cases = [Case(roads[i][1], runs[i]["speed_kmh"], controller_params(runs[i])) for i in live]
         params = vehicle_params(first)
-        report = worker_reporter(*progress) if progress else None
+        report = _sampled(worker_reporter(*progress) if progress else None, worker_sampler())
         results = (
             simulate_cases(cases, first["vehicle"], cfg, report, vehicle_params=params)
             if cases
@@ -86,6 +86,20 @@ def run_batch(
         seed = variant.spec().seed if road.A_spec else None
         rows.append(_row(r, run_id(r), seed, run.kpis, error))
     return rows
+
+
+def _sampled(report, sample):
+    """``report`` (or nothing) followed by ``sample()`` at each progress report, or
+    ``report`` itself with no ``sample``."""
+    if sample is None:
+        return report
+
+    def sampled(share: float, car_steps: int) -> None:
+        if report is not None:
+            report(share, car_steps)
+        sample()
+
+    return sampled
 
 
 def _roads(runs: list[dict], spec_path: str | None, errors: dict) -> list:

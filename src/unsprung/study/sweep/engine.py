@@ -173,6 +173,25 @@ def run_tasks(
     return failed
 
 
+#: A worker plugin registered under this name with a ``sample()`` method is called at each
+#: progress report of every batch the worker runs (about 50 a batch): the bench's clock of
+#: the bare plane step (:class:`unsprung.study.bench.sweep.PlaneClock`), which so times the
+#: host's speed all through a batch, not only at its ends.
+SAMPLER_PLUGIN = "unsprung-plane-clock"
+
+
+def worker_sampler() -> Callable[[], None] | None:
+    """In a Dask worker that has a :data:`SAMPLER_PLUGIN`: its ``sample``; else None."""
+    from distributed import get_worker
+
+    try:
+        worker = get_worker()
+    except ValueError:  # not in a worker
+        return None
+    plugin = worker.plugins.get(SAMPLER_PLUGIN)
+    return None if plugin is None else plugin.sample
+
+
 def worker_reporter(topic: str, key) -> Callable[[float, int], None] | None:
     """In a Dask worker: ``progress(share, car_steps)`` that sends ``[key, share,
     car_steps]`` on ``topic`` to the clients listening (:func:`progress_events`); None
