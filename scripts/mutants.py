@@ -1443,8 +1443,18 @@ MUTANTS: list[Mutant] = [
         "plane-clock-samples-at-the-edges",
         "the plane clock's samples through a batch time the edge's steps",
         "src/unsprung/study/bench/sweep.py",
-        "self.samples.append(self.plane_us(self.sample_steps))",
-        "self.samples.append(self.plane_us(self.edge_steps))",
+        "mj_steps(self.model, data, self.sample_steps)",
+        "mj_steps(self.model, data, self.edge_steps)",
+        (
+            "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_ends",
+        ),
+    ),
+    Mutant(
+        "plane-clock-sample-cold",
+        "the plane clock's samples through a batch time their steps with no warm-up",
+        "src/unsprung/study/bench/sweep.py",
+        "        mj_steps(self.model, data, SAMPLE_WARMUP)\n",
+        "",
         (
             "tests/test_bench.py::test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_ends",
         ),

@@ -48,7 +48,7 @@ def test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_en
     from types import SimpleNamespace
 
     import unsprung.study.bench.limit as limit
-    from unsprung.study.bench.sweep import PlaneClock, _clock_samples
+    from unsprung.study.bench.sweep import SAMPLE_WARMUP, PlaneClock, _clock_samples
 
     stepped = []
 
@@ -69,8 +69,12 @@ def test_the_sweep_limit_is_timed_in_the_worker_through_each_batch_and_at_its_en
                 clock.sample()
     assert len(clock.edges) == 4 and all(us > 0 for us in clock.edges)
     assert len(clock.samples) == 4 and all(us > 0 for us in clock.samples)
+    # a sample: its warm-up from the rolling start, then its timed steps (the ends: theirs)
     rolling = limit.SPEED_KMH / 3.6
-    assert stepped == [(400, rolling), (50, rolling), (50, rolling), (400, rolling)] * 2
+    sample = [(SAMPLE_WARMUP, rolling), (50, None)]
+    assert [(n, v if n != 50 else None) for n, v in stepped] == (
+        [(400, rolling), *sample, *sample, (400, rolling)] * 2
+    )
     worker = SimpleNamespace(plugins={PlaneClock.name: clock})
     assert _clock_samples(worker) == (clock.samples, clock.edges)
 

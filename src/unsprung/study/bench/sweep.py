@@ -78,6 +78,10 @@ def car_steps(sweep) -> int:
     return sum(per_seed[r["seed"]] for r in sweep.runs)
 
 
+#: Untimed plane steps before each of :class:`PlaneClock`'s samples through a batch.
+SAMPLE_WARMUP = 10
+
+
 class PlaneClock(WorkerPlugin):
     """A Dask worker plugin: the bare plane step (µs), timed in the worker all through each
     batch it runs (``samples``) and as each starts and ends executing (``edges``).
@@ -88,8 +92,8 @@ class PlaneClock(WorkerPlugin):
     worker calls ``transition`` on its event-loop thread before it hands a task to its
     executor thread and after the task has returned. The host's speed swings within a
     batch (a batch's ends have read 57–60 µs where 56 timings through it averaged 40), so
-    the limit takes the timings through the batches. ``sample_steps`` × 50 + 2 ×
-    ``edge_steps`` steps take about 0.35 s a batch (1 % of a bench batch), inside the wall.
+    the limit takes the timings through the batches. (``SAMPLE_WARMUP`` + ``sample_steps``) × 50
+    + 2 × ``edge_steps`` steps take about 0.4 s a batch (1 % of a bench batch), inside the wall.
     """
 
     name = SAMPLER_PLUGIN
@@ -103,15 +107,34 @@ class PlaneClock(WorkerPlugin):
 
     def setup(self, worker=None) -> None:
         from unsprung.car.vehicle import build_car
+        from unsprung.study.bench.limit import SPEED_KMH, rolling_data
 
         self.model, _ = build_car()
+        self._start = rolling_data(self.model, SPEED_KMH / 3.6)
+        self._data = rolling_data(self.model, SPEED_KMH / 3.6)
 
     def transition(self, key, start, finish, **kwargs) -> None:
         if "executing" in (start, finish):
             self.edges.append(self.plane_us(self.edge_steps))
 
     def sample(self) -> None:
-        self.samples.append(self.plane_us(self.sample_steps))
+        """Time ``sample_steps`` plane steps from the rolling start, in the worker's one
+        ``MjData`` after ``SAMPLE_WARMUP`` untimed steps: a fresh ``MjData`` a sample would
+        add its first touch of the arena, and the batch leaves the caches cold (fresh, 100
+        steps read 4 % slower than 1000 after a batch's steps: MuJoCo 4.2.0, 2026-12-22)."""
+        import mujoco
+
+        from unsprung.study.bench.limit import mj_steps
+
+        data, start = self._data, self._start
+        data.time = 0.0
+        data.qpos[:] = start.qpos
+        data.qvel[:] = start.qvel
+        mujoco.mj_forward(self.model, data)
+        mj_steps(self.model, data, SAMPLE_WARMUP)
+        t = time.perf_counter()
+        mj_steps(self.model, data, self.sample_steps)
+        self.samples.append(1e6 * (time.perf_counter() - t) / self.sample_steps)
 
     def plane_us(self, steps: int) -> float:
         from unsprung.study.bench.limit import plane_step_us
