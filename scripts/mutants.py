@@ -269,6 +269,15 @@ MUTANTS: list[Mutant] = [
         (LAW_KERNEL_TESTS,),
     ),
     Mutant(
+        "kernel-force-shape-unchecked",
+        "a compiled law called on a state of another shape than it was reset for runs anyway"
+        " (the kernel reads and writes past its arrays)",
+        CONTROLLERS,
+        "if s.zs_dot.shape != self.mode.shape:",
+        "if False:",
+        (LAW_KERNEL_TESTS,),
+    ),
+    Mutant(
         "compiled-law-inherited",
         "a subclass of a compiled law runs the kernel, not its own force",
         CONTROLLERS,

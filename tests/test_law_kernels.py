@@ -165,3 +165,12 @@ def test_an_unknown_law_kind_gives_a_non_finite_force_the_plant_reports():
     law_forces(np.array([99, -1]), np.zeros((2, 4, 3)), s.zs_dot, s.zs_ddot, s.zu_dot,
                s.zu_ddot, s.stroke, s.stroke_dot, s.tyre_defl, f_c, mode)  # fmt: skip
     assert np.all(np.isnan(f_c[0])) and np.all(f_c[1] == 0.0)
+
+
+def test_a_compiled_law_refuses_a_state_of_another_shape_than_it_was_reset_for():
+    # the kernel indexes without bounds checks: rows or corners past the controller's own
+    # would be read and written out of its arrays
+    ctrl = build_controller("sa-sh-2state", CORNERS)
+    ctrl.reset(2, 1e-3)
+    with pytest.raises(ValueError, match=r"shape \(3, 4\).*reset for \(2, 4\)"):
+        ctrl(_state(3, seed=1))

@@ -105,7 +105,13 @@ class Controller:
 
     def kernel_force(self, s: CornerState) -> np.ndarray:
         """The force of the compiled law ``kernel_law`` on ``s`` (and its mode, into
-        ``mode``): what the control loop computes for this controller's block."""
+        ``mode``): what the control loop computes for this controller's block. ``s`` must
+        have the shape the controller was reset for (the kernel indexes without checks)."""
+        if s.zs_dot.shape != self.mode.shape:
+            raise ValueError(
+                f"{self.name or type(self).__name__}: a state of shape {s.zs_dot.shape} for a"
+                f" controller reset for {self.mode.shape}; call reset(n_sim, dt_control) first"
+            )
         if self._kernel_table is None:
             from unsprung.control.law_kernels import law_forces
 

@@ -27,9 +27,10 @@ Every figure is the median of repeats in this process (wall clock, ``time.perf_c
   the host's speed drifts over a bench run (the plane step has read 41–61 µs in one
   afternoon) and a limit must be of the same minutes as the wall time it divides;
 - ``ratio_sweep_to_limit`` and ``compile_s`` (:mod:`unsprung.study.bench.sweep`): a
-  200-run sweep, no recordings or figures, against the same limit (``sweep_plane_us``,
-  bracketing it likewise); and what compiling the per-step kernels adds to the first run
-  after an install.
+  200-run sweep, no recordings or figures, against the same limit with the plane step the
+  sweep's workers time all through their batches (``sweep_plane_us``; at the batches' ends
+  and bracketed in this process beside it); and what compiling the per-step kernels adds
+  to the first run after an install.
 
 ``scaling`` (``unsprung bench --scaling``, :mod:`unsprung.study.bench.scaling`) adds the
 throughput against cars per batch and worker processes, as a table and a figure.
