@@ -30,13 +30,26 @@ CORNERS = [
 
 
 def _state(n: int, seed: int) -> CornerState:
-    """Random corner states with the edge cases the laws branch on: zero stroke velocity,
-    zero body velocity (the FRS ratio's limit), and a body at rest."""
+    """Random corner states with the edge cases the laws branch on: each signal a condition
+    reads at zero (zero stroke velocity; zero body velocity, the FRS ratio's limit; a body at
+    rest), and, past row 8, a non-finite sensed signal."""
     rng = np.random.default_rng(seed)
     s = CornerState(*(rng.normal(scale=2.0, size=(n, 4)) for _ in range(7)))
-    for i, field in ((0, "stroke_dot"), (1, "zs_dot"), (2, "zs_dot"), (2, "zs_ddot"),
-                     (3, "zu_dot")):  # fmt: skip
-        getattr(s, field)[i % n] = 0.0
+    edges = [
+        (0, "stroke_dot", 0.0),
+        (1, "zs_dot", 0.0),
+        (2, "zs_dot", 0.0),
+        (2, "zs_ddot", 0.0),
+        (3, "zu_dot", 0.0),
+        (4, "zu_ddot", 0.0),
+        (5, "zs_ddot", 0.0),
+        (9, "stroke_dot", np.nan),
+        (10, "zs_dot", np.nan),
+        (11, "zu_dot", np.inf),
+    ]
+    for i, field, value in edges:  # fmt: skip
+        if i < n:
+            getattr(s, field)[i] = value
     return s
 
 
@@ -89,16 +102,36 @@ COMPILED = [
 ]  # fmt: skip
 
 
+#: Parameters off their defaults, so that a law that swapped α and 1 − α (the defaults'
+#: 0.5 is its own mirror) or ignored a parameter gives other forces.
+PARAMS = {
+    "hybrid": {"alpha": 0.3},
+    "sa-sh-linear": {"alpha": 0.3},
+    "sa-gh-linear": {"alpha": 0.8},
+    "sa-hybrid": {"alpha": 0.3},
+    "sa-mixed-sh-add": {"f_alpha_hz": 3.0},
+}
+
+
 @pytest.mark.parametrize("name", COMPILED)
 def test_each_compiled_law_gives_its_numpy_forms_forces_and_modes(name):
-    ctrl = build_controller(name, CORNERS)
+    ctrl = build_controller(name, CORNERS, **PARAMS.get(name, {}))
     assert ctrl.compiled() is not None, f"{name} should run compiled"
     s = _state(64, seed=7)
     ctrl.reset(64, 1e-3)
     f = ctrl(s)
     f_ref, mode_ref = _reference(name, ctrl, s)
-    assert np.array_equal(f, f_ref), f"{name}: largest difference {np.max(np.abs(f - f_ref))}"
+    # a non-finite signal gives the numpy form's force, NaN where it gives NaN
+    assert np.array_equal(f, f_ref, equal_nan=True), (
+        f"{name}: largest difference {np.nanmax(np.abs(f - f_ref))}"
+    )
     assert np.array_equal(ctrl.mode, mode_ref), name
+    # the mode the kernel itself writes (a semi-active controller sets it again from f)
+    table = compiled_laws([ControllerGroup(ctrl, slice(0, 64))], 64, 4)
+    f_table, mode_table = np.zeros((64, 4)), np.zeros((64, 4), dtype=np.int8)
+    table.forces(s, f_table, mode_table)
+    assert np.array_equal(f_table, f_ref, equal_nan=True), name
+    assert np.array_equal(mode_table, mode_ref), name
     # the laws do not all give zero here (a kernel that wrote nothing would pass above only
     # for passive)
     assert name == "passive" or np.count_nonzero(f) > 32
@@ -120,14 +153,18 @@ def test_a_batch_of_every_kind_in_one_table_gives_each_controllers_own_forces():
     assert table.params.shape[2] == 7  # LQR's row is the widest: c_a, c_s, alpha, 4 gains
     s = _state(n, seed=11)
     f_c = np.full((n, 4), 123.0)
+    python_rows = slice(15, 20)  # STFT's block
+    mode[python_rows] = 7
     table.forces(s, f_c, mode)
     got_mode = mode.copy()
     for g in groups:
         if g.controller.compiled() is None:
+            assert g.rows == python_rows
             assert np.all(f_c[g.rows] == 123.0), "the table wrote a Python law's rows"
+            assert np.all(mode[g.rows] == 7), "the table wrote a Python law's modes"
             continue
         alone = g.controller(s.rows(g.rows))
-        assert np.array_equal(f_c[g.rows], alone), g.controller.name
+        assert np.array_equal(f_c[g.rows], alone, equal_nan=True), g.controller.name
         assert np.array_equal(got_mode[g.rows], mode[g.rows]), g.controller.name
 
 
@@ -156,6 +193,15 @@ def test_a_subclass_of_a_compiled_law_is_called_through_its_own_force():
     s = _state(3, seed=3)
     ctrl.reset(3, 1e-3)
     assert np.array_equal(ctrl(s), 2.0 * laws.skyhook(s.zs_dot, ctrl.c_a))
+    # and in the closed loop beside the plain law: on the rig, its force is the doubled
+    # Skyhook of its own sensed state (the plain law's is not)
+    from unsprung.quarter.rig import QuarterCarRig, rig_model
+
+    road = bump(total_s=0.4, start_s=0.1)
+    rig = QuarterCarRig(rig_model(IWM, timestep=road.dt), road, 2, IWM.c_a)
+    trace = rig.run(assign([DoubleSkyhook([rig.params]), ActiveSkyhook([rig.params])]))
+    peak = np.max(np.abs(trace.f_c), axis=0)
+    assert peak[1] > 1.0 and peak[0] > 1.5 * peak[1]
 
 
 def test_an_unknown_law_kind_gives_a_non_finite_force_the_plant_reports():
@@ -172,5 +218,24 @@ def test_a_compiled_law_refuses_a_state_of_another_shape_than_it_was_reset_for()
     # would be read and written out of its arrays
     ctrl = build_controller("sa-sh-2state", CORNERS)
     ctrl.reset(2, 1e-3)
+    ctrl(_state(2, seed=1))  # builds its table for two rows
     with pytest.raises(ValueError, match=r"shape \(3, 4\).*reset for \(2, 4\)"):
         ctrl(_state(3, seed=1))
+    ctrl.reset(3, 1e-3)  # a reset builds the table anew, for its rows
+    s = _state(3, seed=1)
+    assert np.array_equal(ctrl(s), laws.sa_skyhook_2state(s.zs_dot, s.stroke_dot, ctrl.c_a))
+
+
+def test_a_law_kernel_numba_cannot_compile_stops_with_one_line(monkeypatch):
+    from numba.core.errors import TypingError
+
+    from unsprung.errors import KernelError
+
+    table = compiled_laws([ControllerGroup(build_controller("sh", CORNERS), slice(0, 2))], 2, 4)
+
+    def fails(*args):
+        raise TypingError("Failed in nopython mode pipeline\nmore lines")
+
+    monkeypatch.setattr(table, "_law_forces", fails)
+    with pytest.raises(KernelError, match=r"^numba \S+ could not compile .*TypingError: Failed"):
+        table.forces(_state(2, seed=2), np.zeros((2, 4)), np.zeros((2, 4), dtype=np.int8))

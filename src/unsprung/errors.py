@@ -53,3 +53,14 @@ class SimulationError(RuntimeError):
 
 class KernelError(RuntimeError):
     """numba could not compile (or load) one of the plant's per-step kernels."""
+
+
+def kernel_compile_error(exc: Exception) -> KernelError:
+    """The one-line error for a kernel numba could not compile (``exc`` its error)."""
+    import numba  # only here: numba is not imported at the command line's start
+
+    first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    return KernelError(
+        f"numba {numba.__version__} could not compile unsprung's per-step kernels"
+        f" ({type(exc).__name__}: {first}); reinstall numba, or report it with this line"
+    )

@@ -34,7 +34,7 @@ import numba
 import numpy as np
 from numba.core.errors import NumbaError
 
-from unsprung.errors import KernelError
+from unsprung.errors import kernel_compile_error
 
 #: What a kernel's first call raises when numba cannot compile it.
 NUMBA_ERRORS = (NumbaError,)
@@ -42,13 +42,8 @@ NUMBA_ERRORS = (NumbaError,)
 _jit = numba.njit(cache=True, nogil=True)
 
 
-def compile_failure(exc: Exception) -> KernelError:
-    """The one-line error for a kernel numba could not compile (``exc`` its error)."""
-    first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-    return KernelError(
-        f"numba {numba.__version__} could not compile unsprung's per-step kernels"
-        f" ({type(exc).__name__}: {first}); reinstall numba, or report it with this line"
-    )
+#: The one-line error for a kernel numba could not compile.
+compile_failure = kernel_compile_error
 
 
 @_jit

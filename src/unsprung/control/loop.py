@@ -29,6 +29,7 @@ import numpy as np
 
 from unsprung.control.controllers import Controller
 from unsprung.control.state import CornerState
+from unsprung.errors import kernel_compile_error
 
 
 class Plant(Protocol):
@@ -145,14 +146,23 @@ class CompiledLaws:
     params: np.ndarray
 
     def __post_init__(self):
-        from unsprung.control.law_kernels import law_forces  # numba: not at the CLI's start
+        from numba.core.errors import NumbaError  # numba: not at the CLI's start
+
+        from unsprung.control.law_kernels import law_forces
 
         self._law_forces = law_forces
+        self._numba_error = NumbaError
 
     def forces(self, s: CornerState, f_c: np.ndarray, mode: np.ndarray) -> None:
-        """Each compiled simulation's force into ``f_c`` and mode into ``mode``."""
-        self._law_forces(self.kind, self.params, s.zs_dot, s.zs_ddot, s.zu_dot, s.zu_ddot,
-                         s.stroke, s.stroke_dot, s.tyre_defl, f_c, mode)  # fmt: skip
+        """Each compiled simulation's force into ``f_c`` and mode into ``mode``; the first
+        call compiles the kernel (or loads it from numba's cache): a
+        :class:`~unsprung.errors.KernelError` if numba cannot."""
+        try:
+            self._law_forces(self.kind, self.params, s.zs_dot, s.zs_ddot, s.zu_dot,
+                             s.zu_ddot, s.stroke, s.stroke_dot, s.tyre_defl, f_c,
+                             mode)  # fmt: skip
+        except self._numba_error as exc:
+            raise kernel_compile_error(exc) from exc
 
 
 def compiled_laws(
