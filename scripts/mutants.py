@@ -332,7 +332,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "-c_a * (alpha * zs_dot - (1.0 - alpha) * zu_dot)",
         "-c_a * ((1.0 - alpha) * zs_dot - alpha * zu_dot)",
-        (CONTROL, LAW_TABLES),
+        (LAW_KERNEL_TESTS, CONTROL, LAW_TABLES),
     ),
     Mutant(
         "laws-sa-gh-2state-condition",
@@ -340,7 +340,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "two_state(-zu_dot * stroke_dot > 0, stroke_dot, c_a)",
         "two_state(zu_dot * stroke_dot > 0, stroke_dot, c_a)",
-        (LAW_TABLES, CONTROL),
+        (LAW_KERNEL_TESTS, LAW_TABLES, CONTROL),
     ),
     Mutant(
         "laws-sa-linear-csky",
@@ -348,7 +348,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "alpha * c_max + (1 - alpha) * c_max * ratio",
         "alpha * c_max + (1 - alpha) * c_a * ratio",
-        (LAW_TABLES, CONTROL),
+        (LAW_KERNEL_TESTS, LAW_TABLES, CONTROL),
     ),
     Mutant(
         "laws-sa-hybrid-sigma-gh-sign",
@@ -356,7 +356,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "sigma_gh = np.where(-zu_dot * stroke_dot > 0, zu_dot, 0.0)",
         "sigma_gh = np.where(-zu_dot * stroke_dot > 0, -zu_dot, 0.0)",
-        (LAW_TABLES, CONTROL),
+        (LAW_KERNEL_TESTS, LAW_TABLES, CONTROL),
     ),
     Mutant(
         "laws-clipped-no-cap",
@@ -364,7 +364,7 @@ MUTANTS: list[Mutant] = [
         LAWS,
         "np.minimum(np.maximum(c_ctrl, 0.0), c_a)",
         "np.maximum(c_ctrl, 0.0)",
-        (f"{CONTROL}::test_semi_active_laws_never_add_energy",),
+        (LAW_KERNEL_TESTS, f"{CONTROL}::test_semi_active_laws_never_add_energy"),
     ),
     Mutant(
         "laws-band-edges-swapped",
@@ -1193,8 +1193,19 @@ MUTANTS: list[Mutant] = [
         ("tests/test_three_mode.py",),
     ),
     Mutant(
+        "control-rate-ignored-compiled",
+        "the loop computes the compiled laws every step whatever their control rate",
+        "src/unsprung/control/loop.py",
+        "if compiled is not None and k % hold == 0:",
+        "if compiled is not None:",
+        (
+            "tests/test_sensing.py::test_the_law_holds_its_force_between_updates_at_its_control_rate",
+        ),
+    ),
+    Mutant(
         "control-rate-ignored",
-        "the loop calls the laws every step whatever their control rate",
+        "the loop calls the laws it calls one block at a time every step whatever their"
+        " control rate",
         "src/unsprung/control/loop.py",
         "for block in blocks if k % hold == 0 else ():",
         "for block in blocks:",

@@ -113,9 +113,10 @@ def test_bad_sensing_settings_are_one_line_errors(capsys):
 def test_the_law_holds_its_force_between_updates_at_its_control_rate():
     # at 100 Hz a law computes its force every tenth 1 ms step and the actuator holds it:
     # the recorded force is constant over each block of ten steps and moves between blocks;
-    # passive, which commands nothing, runs bit for bit as at 1 kHz
+    # passive, which commands nothing, runs bit for bit as at 1 kHz. SH runs compiled, blend
+    # is called by the loop: both paths hold
     road = load_road("gerotek_potholes").window(36.0, 6.0)
-    laws = ["passive", "sh"]
+    laws = ["passive", "sh", "blend"]
     fast = simulate_batch(road, 60.0, laws)
     slow = simulate_batch(road, 60.0, laws, config=SimConfig(control_rate_hz=100.0))
     assert all(r.ok for r in fast + slow)
@@ -123,12 +124,14 @@ def test_the_law_holds_its_force_between_updates_at_its_control_rate():
     assert {k: v for k, v in fast[0].kpis.items() if k not in skip} == {
         k: v for k, v in slow[0].kpis.items() if k not in skip
     }
-    f_c = slow[1].trace.f_c
-    blocks = f_c[: f_c.shape[0] // 10 * 10].reshape(-1, 10, 4)
-    assert np.all(blocks == blocks[:, :1])  # held within each 10 ms
-    assert np.mean(np.any(blocks[1:, 0] != blocks[:-1, 0], axis=-1)) > 0.9  # updated each
-    at_1khz = fast[1].trace.f_c
-    assert np.mean(np.any(at_1khz[1:] != at_1khz[:-1], axis=-1)) > 0.9  # every step there
+    for law in (1, 2):
+        f_c = slow[law].trace.f_c
+        blocks = f_c[: f_c.shape[0] // 10 * 10].reshape(-1, 10, 4)
+        assert np.all(blocks == blocks[:, :1]), laws[law]  # held within each 10 ms
+        moved = np.mean(np.any(blocks[1:, 0] != blocks[:-1, 0], axis=-1))
+        assert moved > 0.9, laws[law]  # updated each
+        at_1khz = fast[law].trace.f_c
+        assert np.mean(np.any(at_1khz[1:] != at_1khz[:-1], axis=-1)) > 0.9  # every step there
 
 
 def test_a_control_rate_off_the_physics_rate_is_a_one_line_error(capsys):
