@@ -11,6 +11,11 @@ the controllable part ``F_c = −(c − c_s)·(ż_s − ż_u)``, which always di
 velocity ``ż_s − ż_u`` (extension positive); where the thesis's signs drift (eq. 3.14's
 groundhook term, eq. 4.7's ``ż_u − ż_s``) the law is written so each branch is the
 dissipative realisation of its ideal damper — see each docstring.
+
+The built-in controllers run these laws compiled (:mod:`unsprung.control.law_kernels`),
+written operation for operation as the functions here; tests/test_law_kernels.py holds the
+two to the same numbers. The functions here are the laws' readable form, the reference the
+compiled ones are tested against, and the array code of the FRS and STFT diagnostics.
 """
 
 from __future__ import annotations

@@ -92,8 +92,9 @@ class PlaneClock(WorkerPlugin):
     worker calls ``transition`` on its event-loop thread before it hands a task to its
     executor thread and after the task has returned. The host's speed swings within a
     batch (a batch's ends have read 57–60 µs where 56 timings through it averaged 40), so
-    the limit takes the timings through the batches. (``SAMPLE_WARMUP`` + ``sample_steps``) × 50
-    + 2 × ``edge_steps`` steps take about 0.4 s a batch (1 % of a bench batch), inside the wall.
+    the limit takes the timings through the batches. The timings' steps, 50 ×
+    (``SAMPLE_WARMUP`` + ``sample_steps``) + 2 × ``edge_steps`` a batch, take about 0.4 s
+    (1 % of a bench batch), inside the wall time.
     """
 
     name = SAMPLER_PLUGIN
