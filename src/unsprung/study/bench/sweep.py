@@ -78,8 +78,11 @@ def car_steps(sweep) -> int:
     return sum(per_seed[r["seed"]] for r in sweep.runs)
 
 
-#: Untimed plane steps before each of :class:`PlaneClock`'s samples through a batch.
-SAMPLE_WARMUP = 10
+#: Untimed plane steps before each of :class:`PlaneClock`'s samples through a batch: after
+#: a batch's control step, a sample's 100 steps read 1.4 % (median) above 1000 warm steps
+#: right after it with 10 steps first, 0.4 % below with 100 (50 samples through one bench
+#: batch each; MuJoCo 4.2.0, 2026-12-22).
+SAMPLE_WARMUP = 100
 
 
 class PlaneClock(WorkerPlugin):
@@ -93,8 +96,8 @@ class PlaneClock(WorkerPlugin):
     executor thread and after the task has returned. The host's speed swings within a
     batch (a batch's ends have read 57–60 µs where 56 timings through it averaged 40), so
     the limit takes the timings through the batches. The timings' steps, 50 ×
-    (``SAMPLE_WARMUP`` + ``sample_steps``) + 2 × ``edge_steps`` a batch, take about 0.4 s
-    (1 % of a bench batch), inside the wall time.
+    (``SAMPLE_WARMUP`` + ``sample_steps``) + 2 × ``edge_steps`` a batch, take about 0.5 s
+    (under 2 % of a bench batch), inside the wall time.
     """
 
     name = SAMPLER_PLUGIN
@@ -122,7 +125,8 @@ class PlaneClock(WorkerPlugin):
         """Time ``sample_steps`` plane steps from the rolling start, in the worker's one
         ``MjData`` after ``SAMPLE_WARMUP`` untimed steps: a fresh ``MjData`` a sample would
         add its first touch of the arena, and the batch leaves the caches cold (fresh, 100
-        steps read 4 % slower than 1000 after a batch's steps: MuJoCo 4.2.0, 2026-12-22)."""
+        steps read 4 % slower than 1000 after a batch's steps: MuJoCo 4.2.0, 2026-12-22).
+        """
         import mujoco
 
         from unsprung.study.bench.limit import mj_steps
