@@ -30,10 +30,14 @@ kind  law                         parameters (after ``c_a``, ``c_s``, ``alpha``)
 Each is written operation for operation as its numpy form in :mod:`unsprung.control.laws`
 (the equations, the thesis's numbering and its errata are documented there), in the same
 order, so the forces are the same numbers (tests/test_law_kernels.py compares them on
-random states and on the edge cases: zero stroke velocity, zero body velocity). The
-``max``/``min`` of the saturations are numpy's (:func:`_maximum`), which return a NaN
-where either side is one, so a non-finite sensed signal still gives a non-finite force that
-the plant reports.
+random states, on the edge cases — each signal a condition reads at zero — and on NaN and
+infinite signals). The ``max``/``min`` of the saturations are numpy's (:func:`_maximum`),
+which return a NaN where either side is one, so a non-finite sensed signal gives the force
+the numpy form gives: a NaN the plant reports as a failed car, or, where a condition on it
+is false, the force of c_min.
+
+The kinds are module constants, which numba freezes into the compiled (and cached) code;
+they live in this file, so a change to them changes the file and numba compiles again.
 """
 
 from __future__ import annotations
@@ -49,8 +53,6 @@ SA_GROUNDHOOK_2STATE, SA_GROUNDHOOK_LINEAR, SA_GROUNDHOOK_ADD = 10, 11, 12
 SA_HYBRID, SA_MIXED_SH_ADD = 13, 14
 #: The columns of a parameter row before the law's own.
 C_A, C_S, ALPHA, EXTRA = 0, 1, 2, 3
-#: A semi-active law's kinds: its mode is 1 where the damper is above c_min.
-SEMI_ACTIVE = frozenset(range(SA_SKYHOOK_2STATE, SA_MIXED_SH_ADD + 1))
 
 
 @_jit
