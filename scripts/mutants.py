@@ -296,7 +296,7 @@ MUTANTS: list[Mutant] = [
     Mutant(
         "law-kernel-compile-error-unwrapped",
         "a law kernel numba cannot compile raises numba's own error, not the one line",
-        LOOP_PY,
+        LAW_KERNELS,
         "raise kernel_compile_error(exc) from exc",
         "raise",
         (LAW_KERNEL_TESTS,),
@@ -305,8 +305,8 @@ MUTANTS: list[Mutant] = [
         "compiled-law-inherited",
         "a subclass of a compiled law runs the kernel, not its own force",
         CONTROLLERS,
-        'if type(self).__dict__.get("kernel_law") is None:',
-        "if self.kernel_law is None:",
+        'return type(self).__dict__.get("kernel_law") is not None',
+        "return self.kernel_law is not None",
         (LAW_KERNEL_TESTS,),
     ),
     Mutant(

@@ -11,7 +11,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from unsprung.control import CornerState, build_controller, laws
+from unsprung.control import CornerState, build_controller, law_kernels, laws
 from unsprung.control.controllers import ActiveSkyhook
 from unsprung.control.law_kernels import law_forces
 from unsprung.control.loop import ControllerGroup, assign, compiled_laws
@@ -236,6 +236,6 @@ def test_a_law_kernel_numba_cannot_compile_stops_with_one_line(monkeypatch):
     def fails(*args):
         raise TypingError("Failed in nopython mode pipeline\nmore lines")
 
-    monkeypatch.setattr(table, "_law_forces", fails)
+    monkeypatch.setattr(law_kernels, "law_forces", fails)
     with pytest.raises(KernelError, match=r"^numba \S+ could not compile .*TypingError: Failed"):
         table.forces(_state(2, seed=2), np.zeros((2, 4)), np.zeros((2, 4), dtype=np.int8))

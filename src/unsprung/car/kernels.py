@@ -34,16 +34,10 @@ import numba
 import numpy as np
 from numba.core.errors import NumbaError
 
-from unsprung.errors import kernel_compile_error
-
 #: What a kernel's first call raises when numba cannot compile it.
 NUMBA_ERRORS = (NumbaError,)
 
 _jit = numba.njit(cache=True, nogil=True)
-
-
-#: The one-line error for a kernel numba could not compile.
-compile_failure = kernel_compile_error
 
 
 @_jit

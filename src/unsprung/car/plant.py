@@ -36,7 +36,7 @@ from unsprung.car.tyre import (
 )
 from unsprung.car.vehicle import CORNERS, CarInfo, corner_joint_index
 from unsprung.control.state import CornerState
-from unsprung.errors import InputError, SimulationError
+from unsprung.errors import InputError, SimulationError, kernel_compile_error
 from unsprung.metrics.quantities import SEATS
 
 if TYPE_CHECKING:
@@ -226,7 +226,7 @@ class FullCarPlant:
         try:  # the first calls of the per-step kernels compile them (or load them cached)
             self._place_cars()
         except kernels.NUMBA_ERRORS as exc:
-            raise kernels.compile_failure(exc) from exc
+            raise kernel_compile_error(exc) from exc
         self._all_active_until = int(self.n_control.min())
 
     def _index(self, model) -> None:

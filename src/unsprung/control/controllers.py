@@ -88,13 +88,17 @@ class Controller:
         after ``c_a`` and ``c_s`` (:func:`unsprung.control.law_kernels.parameter_rows`)."""
         return 0.0, None
 
+    @property
+    def runs_compiled(self) -> bool:
+        """Whether the control loop may run this controller as
+        :func:`unsprung.control.law_kernels.law_forces`: its class declares ``kernel_law``
+        itself."""
+        return type(self).__dict__.get("kernel_law") is not None
+
     def compiled(self) -> tuple[int, np.ndarray] | None:
-        """``(kind, parameter rows (n_corner, n_params))`` if the control loop may run this
-        controller as :func:`unsprung.control.law_kernels.law_forces` (its class declares
-        ``kernel_law`` itself), else None."""
-        if type(self).__dict__.get("kernel_law") is None:
-            return None
-        return self._kernel_row()
+        """``(kind, parameter rows (n_corner, n_params))`` if :attr:`runs_compiled`, else
+        None."""
+        return self._kernel_row() if self.runs_compiled else None
 
     def _kernel_row(self) -> tuple[int, np.ndarray]:
         from unsprung.control import law_kernels
@@ -113,15 +117,12 @@ class Controller:
                 f" controller reset for {self.mode.shape}; call reset(n_sim, dt_control) first"
             )
         if self._kernel_table is None:
-            from unsprung.control.law_kernels import law_forces
+            from unsprung.control.law_kernels import LawTable
 
-            kind, rows = self._kernel_row()
-            kinds = np.full(self.n_sim, kind, dtype=np.int64)
-            self._kernel_table = (law_forces, kinds, np.repeat(rows[None], self.n_sim, axis=0))
-        law_forces, kind, params = self._kernel_table
+            block = (slice(0, self.n_sim), *self._kernel_row())
+            self._kernel_table = LawTable.of([block], self.n_sim, self.n_corner)
         f = np.empty(s.zs_dot.shape)
-        law_forces(kind, params, s.zs_dot, s.zs_ddot, s.zu_dot, s.zu_ddot, s.stroke,
-                   s.stroke_dot, s.tyre_defl, f, self.mode)  # fmt: skip
+        self._kernel_table.forces(s, f, self.mode)
         return f
 
 

@@ -42,8 +42,14 @@ they live in this file, so a change to them changes the file and numba compiles 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import numba
 import numpy as np
+from numba.core.errors import NumbaError
+
+from unsprung.errors import kernel_compile_error
 
 _jit = numba.njit(cache=True, nogil=True)
 
@@ -167,6 +173,38 @@ def law_forces(kind, params, zs_dot, zs_ddot, zu_dot, zu_ddot, stroke, stroke_do
             f_c[i, c] = f
             if m >= 0:
                 mode[i, c] = m
+
+
+@dataclass
+class LawTable:
+    """Compiled laws for a batch: each simulation's law ``kind`` (-1 for one whose
+    controller is called instead) and parameter rows ``params`` (n_sim, n_corner, n)."""
+
+    kind: np.ndarray
+    params: np.ndarray
+
+    @classmethod
+    def of(cls, blocks: Sequence[tuple[slice, int, np.ndarray]], n_sim: int, n_corner: int):
+        """The table of ``blocks`` — ``(rows, kind, parameter rows (n_corner, k))`` each —
+        for ``n_sim`` simulations, rows of other widths padded with +inf."""
+        width = max(p.shape[1] for _, _, p in blocks)
+        kind = np.full(n_sim, -1, dtype=np.int64)
+        params = np.full((n_sim, n_corner, width), np.inf)  # +inf pads: see _frs_skyhook
+        for rows, k, p in blocks:
+            kind[rows] = k
+            params[rows, :, : p.shape[1]] = p
+        return cls(kind, params)
+
+    def forces(self, s, f_c: np.ndarray, mode: np.ndarray) -> None:
+        """Each compiled simulation's force into ``f_c`` and mode into ``mode``
+        (:func:`law_forces` on the :class:`~unsprung.control.state.CornerState` ``s``); the
+        first call compiles the kernel (or loads it from numba's cache): a
+        :class:`~unsprung.errors.KernelError` if numba cannot."""
+        try:
+            law_forces(self.kind, self.params, s.zs_dot, s.zs_ddot, s.zu_dot, s.zu_ddot,
+                       s.stroke, s.stroke_dot, s.tyre_defl, f_c, mode)  # fmt: skip
+        except NumbaError as exc:
+            raise kernel_compile_error(exc) from exc
 
 
 def parameter_rows(c_a, c_s, alpha=0.0, extra=None, width: int | None = None) -> np.ndarray:

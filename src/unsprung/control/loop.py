@@ -29,7 +29,6 @@ import numpy as np
 
 from unsprung.control.controllers import Controller
 from unsprung.control.state import CornerState
-from unsprung.errors import kernel_compile_error
 
 
 class Plant(Protocol):
@@ -113,7 +112,7 @@ def run_closed_loop(
         raise ValueError("every simulation must be driven by exactly one controller")
     f_c = np.zeros((plant.n_sim, plant.n_corner))
     compiled = compiled_laws(groups, plant.n_sim, plant.n_corner)
-    blocks = [[g.controller, g.rows, g.state] for g in groups if g.controller.compiled() is None]
+    blocks = [[g.controller, g.rows, g.state] for g in groups if not g.controller.runs_compiled]
     report = max(1, n_control // n_reports) if progress else n_control + 1
     sensed = plant.state  # the plant fills it in place
     for k in range(n_control):
@@ -136,51 +135,16 @@ def run_closed_loop(
             progress((k + 1) / n_control)
 
 
-@dataclass
-class CompiledLaws:
-    """The built-in laws of a batch as one table for
-    :func:`unsprung.control.law_kernels.law_forces`: each simulation's law ``kind`` (-1 for
-    one whose controller is called) and parameter rows ``params`` (n_sim, n_corner, n)."""
-
-    kind: np.ndarray
-    params: np.ndarray
-
-    def __post_init__(self):
-        from numba.core.errors import NumbaError  # numba: not at the CLI's start
-
-        from unsprung.control.law_kernels import law_forces
-
-        self._law_forces = law_forces
-        self._numba_error = NumbaError
-
-    def forces(self, s: CornerState, f_c: np.ndarray, mode: np.ndarray) -> None:
-        """Each compiled simulation's force into ``f_c`` and mode into ``mode``; the first
-        call compiles the kernel (or loads it from numba's cache): a
-        :class:`~unsprung.errors.KernelError` if numba cannot."""
-        try:
-            self._law_forces(self.kind, self.params, s.zs_dot, s.zs_ddot, s.zu_dot,
-                             s.zu_ddot, s.stroke, s.stroke_dot, s.tyre_defl, f_c,
-                             mode)  # fmt: skip
-        except self._numba_error as exc:
-            raise kernel_compile_error(exc) from exc
-
-
-def compiled_laws(
-    groups: Sequence[ControllerGroup], n_sim: int, n_corner: int
-) -> CompiledLaws | None:
-    """The table of the groups whose controller runs compiled
-    (:meth:`~unsprung.control.controllers.Controller.compiled`), or None if none does."""
-    rows = [(g.rows, g.controller.compiled()) for g in groups]
-    rows = [(r, law) for r, law in rows if law is not None]
-    if not rows:
+def compiled_laws(groups: Sequence[ControllerGroup], n_sim: int, n_corner: int):
+    """The :class:`unsprung.control.law_kernels.LawTable` of the groups whose controller
+    runs compiled (:attr:`~unsprung.control.controllers.Controller.runs_compiled`), or None
+    if none does."""
+    blocks = [(g.rows, *g.controller.compiled()) for g in groups if g.controller.runs_compiled]
+    if not blocks:
         return None
-    width = max(law[1].shape[1] for _, law in rows)
-    kind = np.full(n_sim, -1, dtype=np.int64)
-    params = np.full((n_sim, n_corner, width), np.inf)  # +inf pads (law_kernels)
-    for r, (k, p) in rows:
-        kind[r] = k
-        params[r, :, : p.shape[1]] = p
-    return CompiledLaws(kind, params)
+    from unsprung.control.law_kernels import LawTable  # numba: not at the CLI's start
+
+    return LawTable.of(blocks, n_sim, n_corner)
 
 
 def _no_force(state: CornerState) -> np.ndarray:
