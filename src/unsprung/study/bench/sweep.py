@@ -4,11 +4,12 @@
   40 road seeds, batches of 20 cars; no recordings or figures) through the sweep engine
   with one worker per core, its wall time against MuJoCo's own limit for it — its
   car-steps at the bare plane step's cost, shared over the cores. The plane step is timed
-  in each worker process as it takes and ends each batch (:class:`PlaneClock`), so that the
-  limit is of the cores and the minutes the batches ran on: on this host one core's plane
-  step has read 36 µs while the other's read 45, and one process 30 or 45 µs a minute
-  apart, so a step timed in the main process before and after the sweep (kept as
-  ``sweep_bracket_plane_us``) samples one core at two instants.
+  in each worker process all through each batch (:class:`PlaneClock`), so that the limit
+  is of the cores and the minutes the batches ran on: on this host one core's plane step
+  has read 36 µs while the other's read 45, and one process 30 or 45 µs a minute apart, so
+  a step timed at a batch's two ends (``sweep_edge_plane_us``) or in the main process
+  before and after the sweep (``sweep_bracket_plane_us``), both kept, samples a core at two
+  instants.
 - ``compile_s``: what numba's compilation of the plant's per-step kernels adds to the
   first run after an install: a short run (the 10 m bump road at 60 km/h) in a fresh
   interpreter with an empty kernel cache, less the same run in another with the cache it

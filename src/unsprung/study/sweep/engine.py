@@ -180,15 +180,20 @@ def run_tasks(
 SAMPLER_PLUGIN = "unsprung-plane-clock"
 
 
-def worker_sampler() -> Callable[[], None] | None:
-    """In a Dask worker that has a :data:`SAMPLER_PLUGIN`: its ``sample``; else None."""
+def _this_worker():
+    """The Dask worker this code runs in, or None outside one."""
     from distributed import get_worker
 
     try:
-        worker = get_worker()
+        return get_worker()
     except ValueError:  # not in a worker
         return None
-    plugin = worker.plugins.get(SAMPLER_PLUGIN)
+
+
+def worker_sampler() -> Callable[[], None] | None:
+    """In a Dask worker that has a :data:`SAMPLER_PLUGIN`: its ``sample``; else None."""
+    worker = _this_worker()
+    plugin = None if worker is None else worker.plugins.get(SAMPLER_PLUGIN)
     return None if plugin is None else plugin.sample
 
 
@@ -196,11 +201,8 @@ def worker_reporter(topic: str, key) -> Callable[[float, int], None] | None:
     """In a Dask worker: ``progress(share, car_steps)`` that sends ``[key, share,
     car_steps]`` on ``topic`` to the clients listening (:func:`progress_events`); None
     outside a worker."""
-    from distributed import get_worker
-
-    try:
-        worker = get_worker()
-    except ValueError:  # not in a worker
+    worker = _this_worker()
+    if worker is None:
         return None
 
     def report(share: float, car_steps: int) -> None:
